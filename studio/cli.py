@@ -1,0 +1,183 @@
+"""The `studio` command line of SPEC.md.
+
+Exit codes: 0 success; 2 bad input or usage (a message on stderr, never a traceback); 1 an
+unexpected failure, which is a bug (the traceback is shown only with STUDIO_DEBUG=1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from studio import __version__
+from studio.core.errors import InputError, StudioError, UsageError
+
+EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
+
+# Commands of SPEC.md whose capability has not landed yet, and what they wait for.
+PENDING = {
+    "compose": ("natural language to timeline", "the natural-language composer (issue 6)"),
+    "pose": ("the evaluated pose of every character", "the animation engine (issue 3)"),
+    "add": ("add a library animation as a clip", "the animation engine's motion library (issue 3)"),
+    "import": ("import H-Anim VRML97, X3D and BVH motion", "the animation engine (issue 3)"),
+    "direct": ("camera, lights and music from emotion", "the environment director (issue 5)"),
+    "export": ("export VRML97 / X3D worlds", "the exports (issue 7)"),
+    "render": ("render one preview frame off screen", "the 3D preview (issue 9)"),
+}
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from studio.formats import eml
+    from studio.model.schedule import resolve
+    from studio.model.summary import summarize, summary_text
+
+    result = eml.read(args.file)
+    extra = [p.format() for p in eml.warnings_of(result)]
+    info = summarize(result.project, resolve(result.project), extra)
+    if args.json:
+        json.dump(info, sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        print(summary_text(info))
+    return EXIT_OK
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from studio.formats import eml
+
+    result = eml.read(args.file)
+    for w in eml.warnings_of(result):
+        print(w.format(), file=sys.stderr)
+    p = result.project
+    n_clips = sum(1 for _ in p.clips())
+    n_keys = sum(len(t.keys) for t in p.tracks)
+    print(
+        f"{args.file}: valid EML project ({len(p.characters)} characters, {n_clips} clips,"
+        f" {n_keys} keys)"
+    )
+    return EXIT_OK
+
+
+def _pending(name: str) -> Callable[[argparse.Namespace], int]:
+    def run(args: argparse.Namespace) -> int:
+        what, waits_for = PENDING[name]
+        raise UsageError(
+            f"'studio {name}' ({what}) is not available yet: it arrives with {waits_for}"
+        )
+
+    return run
+
+
+def _subcommands() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="studio",
+        description="Virtual-human animation studio: EML projects from the command line.",
+    )
+    parser.add_argument("--version", action="version", version=f"studio {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("info", help="summary of a project")
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("--json", action="store_true", help="one JSON object (SPEC.md)")
+    p.set_defaults(run=_cmd_info)
+
+    p = sub.add_parser("validate", help="schema and meaning checks")
+    p.add_argument("file", metavar="FILE.eml")
+    p.set_defaults(run=_cmd_validate)
+
+    p = sub.add_parser("compose", help=PENDING["compose"][0])
+    p.add_argument("text")
+    p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
+    p.add_argument("--into", metavar="IN.eml")
+    p = sub.add_parser("pose", help=PENDING["pose"][0])
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("--time", type=float, required=True)
+    p.add_argument("--json", action="store_true")
+    p = sub.add_parser("add", help=PENDING["add"][0])
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("--character", required=True)
+    p.add_argument("--animation", required=True)
+    p.add_argument("--start", type=float, default=0.0)
+    p.add_argument("--loops", type=int, default=1)
+    p = sub.add_parser("import", help=PENDING["import"][0])
+    p.add_argument("motion", metavar="MOTION")
+    p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
+    p.add_argument("--into", metavar="IN.eml")
+    p = sub.add_parser("direct", help=PENDING["direct"][0])
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("-o", dest="out", metavar="OUT.eml")
+    p = sub.add_parser("export", help=PENDING["export"][0])
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("--vrml", required=True, metavar="OUT.wrl")
+    p.add_argument("--x3d", metavar="OUT.x3d")
+    p = sub.add_parser("render", help=PENDING["render"][0])
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("--time", type=float, required=True)
+    p.add_argument("-o", dest="out", required=True, metavar="OUT.png")
+    p.add_argument("--size", default="640x480", metavar="WxH")
+    for name in PENDING:
+        sub.choices[name].set_defaults(run=_pending(name))
+    return parser
+
+
+def _gui_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="studio",
+        description="Opens the studio on FILE, or on the bundled example project."
+        " Commands: " + ", ".join(["info", "validate", *PENDING]) + " (studio COMMAND --help).",
+    )
+    parser.add_argument("--version", action="version", version=f"studio {__version__}")
+    parser.add_argument("file", nargs="?", metavar="FILE.eml")
+    return parser
+
+
+def _open_studio(file: str | None) -> int:
+    from studio.ui.app import run_studio
+
+    return run_studio(Path(file) if file else None)
+
+
+def _dispatch(argv: Sequence[str]) -> int:
+    commands = {"info", "validate", *PENDING}
+    if argv and argv[0] in commands:
+        args = _subcommands().parse_args(argv)
+        code: int = args.run(args)
+        return code
+    if argv and argv[0] in ("-h", "--help"):
+        _gui_parser().print_help()
+        return EXIT_OK
+    gui_args = _gui_parser().parse_args(argv)
+    return _open_studio(gui_args.file)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        return _dispatch(args)
+    except InputError as e:
+        for line in e.lines():
+            print(line, file=sys.stderr)
+        return EXIT_INPUT
+    except StudioError as e:
+        print(f"studio: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        return 130
+    except Exception as e:
+        print(f"studio: internal error ({type(e).__name__}: {e}); this is a bug.", file=sys.stderr)
+        if os.environ.get("STUDIO_DEBUG"):
+            traceback.print_exc()
+        else:
+            print(
+                "studio: run again with STUDIO_DEBUG=1 to see where it happened.", file=sys.stderr
+            )
+        return EXIT_BUG
+
+
+if __name__ == "__main__":
+    sys.exit(main())

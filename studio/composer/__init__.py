@@ -1,0 +1,1 @@
+"""The natural-language composer: text to edit commands."""

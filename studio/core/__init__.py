@@ -1,0 +1,1 @@
+"""The studio's base layer: time, ids, errors with places, atomic files. Pure Python."""

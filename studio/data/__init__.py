@@ -1,0 +1,1 @@
+"""Data files of the studio (schema, libraries), read through importlib.resources."""

@@ -1,0 +1,1 @@
+"""The environment director: points of interest, emotions, camera, lights, music."""

@@ -1,0 +1,1 @@
+"""The animation engine: H-Anim humanoids, motion library, registration table, evaluation."""

@@ -1,0 +1,1 @@
+"""Gesticulation: hand shapes, gesture keys, inverse kinematics."""

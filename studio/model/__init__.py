@@ -1,0 +1,1 @@
+"""The domain model: projects, characters, props, tracks, clips, keys, relations. No I/O, no Qt."""

@@ -1,0 +1,239 @@
+"""When everything happens: EML time values resolved to seconds on the project's clock.
+
+Times may refer to time ids (`timeId` on a clip, `tm` markers in speech) with offsets. Until a
+line of speech has been synthesised, its word times are estimated from the text (documented in
+docs/eml.md), and the schedule says so in its warnings.
+
+The project's clock starts at its earliest event: a document whose first gesture is at `t1-0.1s`
+with `t1` at 0 has `origin_s = -0.1`, and every reported time is document time minus origin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from studio.core.time import TimeExpr, TimeRange
+from studio.model.allen import relation_between
+from studio.model.content import SpeechContent
+from studio.model.markup import MarkerEvent, SpeechLayout, SpeechWord, layout
+from studio.model.project import Clip, Project
+
+Subject = tuple[str, ...]
+"""What a problem is about: ("clip", id), ("key", track id, index) or ("marker", name)."""
+
+
+@dataclass(frozen=True)
+class TimingProblem:
+    subject: Subject
+    attribute: str
+    message: str
+
+
+@dataclass(frozen=True)
+class WordTime:
+    text: str
+    start_s: float
+    end_s: float
+
+
+# The estimate used before synthesis: seconds per letter, shortest word, pauses after punctuation.
+SECONDS_PER_LETTER = 0.06
+SHORTEST_WORD_S = 0.18
+EMPHASIS_STRETCH = 1.2
+PAUSE_AFTER_S = {",": 0.2, ";": 0.25, ":": 0.25, ".": 0.4, "!": 0.4, "?": 0.4}
+
+
+def estimate_word_times(words: tuple[SpeechWord, ...]) -> list[tuple[float, float]]:
+    """(start, end) seconds from the start of speech, for text nobody has synthesised yet."""
+    times: list[tuple[float, float]] = []
+    t = 0.0
+    for w in words:
+        t += w.pause_before_s
+        letters = sum(ch.isalnum() for ch in w.text)
+        d = max(SHORTEST_WORD_S, SECONDS_PER_LETTER * letters)
+        if w.emphasis:
+            d *= EMPHASIS_STRETCH
+        times.append((t, t + d))
+        t += d + PAUSE_AFTER_S.get(w.text[-1:], 0.0)
+    return times
+
+
+@dataclass
+class SpeechTimes:
+    layout: SpeechLayout
+    word_offsets: list[tuple[float, float]]
+    estimated: bool = True
+
+    @property
+    def duration_s(self) -> float:
+        return self.word_offsets[-1][1] if self.word_offsets else 0.0
+
+    def marker_offset(self, word: int, event: MarkerEvent) -> float:
+        if not self.word_offsets or word < 0:
+            return 0.0
+        if word >= len(self.word_offsets):
+            return self.duration_s
+        start, end = self.word_offsets[word]
+        return start if event is MarkerEvent.ON_START else end
+
+
+@dataclass
+class Schedule:
+    origin_s: float = 0.0
+    time_ids: dict[str, float] = field(default_factory=dict)
+    clip_ranges: dict[str, TimeRange] = field(default_factory=dict)
+    key_times: dict[tuple[str, int], float] = field(default_factory=dict)
+    words: dict[str, list[WordTime]] = field(default_factory=dict)
+    marks: dict[str, dict[str, float]] = field(default_factory=dict)
+    problems: list[TimingProblem] = field(default_factory=list)
+    warnings: list[TimingProblem] = field(default_factory=list)
+
+    @property
+    def duration_s(self) -> float:
+        ends = [r.end_s for r in self.clip_ranges.values()] + list(self.key_times.values())
+        return max(ends, default=0.0)
+
+    def to_project_time(self, document_s: float) -> float:
+        return document_s - self.origin_s
+
+    def to_document_time(self, project_s: float) -> float:
+        return project_s + self.origin_s
+
+
+class _Resolver:
+    """Resolves time ids on demand, in document time, finding unknown ids and cycles."""
+
+    def __init__(self, project: Project) -> None:
+        self.clips: dict[str, Clip] = {c.id: c for _, c in project.clips()}
+        self.speech: dict[str, SpeechTimes] = {}
+        self.defs: dict[str, tuple[str, str, int, MarkerEvent]] = {}
+        self.problems: list[TimingProblem] = []
+        for clip in self.clips.values():
+            if clip.time_id:
+                self.defs[clip.time_id] = ("clip", clip.id, 0, MarkerEvent.ON_START)
+            if isinstance(clip.content, SpeechContent):
+                lay = layout(clip.content.markup)
+                self.speech[clip.id] = SpeechTimes(lay, estimate_word_times(lay.words))
+                for m in lay.markers:
+                    self.defs[m.name] = ("marker", clip.id, m.word, m.event)
+        self.values: dict[str, float | None] = {}
+        self.starts: dict[str, float | None] = {}
+        self.active: list[str] = []
+
+    def time_id(self, name: str, subject: Subject, attribute: str) -> float | None:
+        if name in self.values:
+            return self.values[name]
+        if name in self.active:
+            chain = " -> ".join([*self.active[self.active.index(name) :], name])
+            self.problems.append(
+                TimingProblem(subject, attribute, f"time '{name}' depends on itself: {chain}")
+            )
+            return None
+        definition = self.defs.get(name)
+        if definition is None:
+            known = ", ".join(sorted(self.defs)) or "none defined"
+            self.problems.append(
+                TimingProblem(subject, attribute, f"unknown time id '{name}' (known: {known})")
+            )
+            self.values[name] = None
+            return None
+        self.active.append(name)
+        what, clip_id, word, event = definition
+        start = self.clip_start(clip_id)
+        self.active.pop()
+        value = None
+        if start is not None:
+            value = start
+            if what == "marker":
+                value += self.speech[clip_id].marker_offset(word, event)
+        self.values[name] = value
+        return value
+
+    def expr(self, e: TimeExpr, subject: Subject, attribute: str) -> float | None:
+        if e.ref is None:
+            return e.offset_s
+        base = self.time_id(e.ref, subject, attribute)
+        return None if base is None else base + e.offset_s
+
+    def clip_start(self, clip_id: str) -> float | None:
+        if clip_id not in self.starts:
+            self.starts[clip_id] = None  # provisional, in case of a cycle
+            clip = self.clips[clip_id]
+            self.starts[clip_id] = self.expr(clip.start, ("clip", clip_id), "time")
+        return self.starts[clip_id]
+
+
+def clip_pass_s(clip: Clip, speech: SpeechTimes | None) -> float:
+    if clip.duration_s is not None:
+        return clip.duration_s
+    return speech.duration_s if speech is not None else 0.0
+
+
+def resolve(project: Project) -> Schedule:
+    """Every clip's range, key's time and time id's value, in project time."""
+    r = _Resolver(project)
+    doc_ranges: dict[str, TimeRange] = {}
+    for _, clip in project.clips():
+        start = r.clip_start(clip.id)
+        if start is not None:
+            length = clip_pass_s(clip, r.speech.get(clip.id)) * clip.loops
+            doc_ranges[clip.id] = TimeRange(start, length)
+    doc_keys: dict[tuple[str, int], float] = {}
+    for track in project.tracks:
+        for i, key in enumerate(track.keys):
+            t = r.expr(key.time, ("key", track.id, str(i)), "time")
+            if t is not None:
+                doc_keys[(track.id, i)] = t
+    for name in r.defs:
+        r.time_id(name, ("marker", name), "name")
+
+    earliest = min([*(x.start_s for x in doc_ranges.values()), *doc_keys.values()], default=0.0)
+    origin = min(0.0, earliest)
+    s = Schedule(origin_s=origin, problems=r.problems)
+    s.clip_ranges = {k: v.shifted(-origin) for k, v in doc_ranges.items()}
+    s.key_times = {k: v - origin for k, v in doc_keys.items()}
+    s.time_ids = {k: v - origin for k, v in r.values.items() if v is not None}
+    _speech_report(project, r, s)
+    _relation_report(project, s)
+    return s
+
+
+def _speech_report(project: Project, r: _Resolver, s: Schedule) -> None:
+    for clip_id, times in r.speech.items():
+        span = s.clip_ranges.get(clip_id)
+        if span is None:
+            continue
+        s.words[clip_id] = [
+            WordTime(w.text, span.start_s + a, span.start_s + b)
+            for w, (a, b) in zip(times.layout.words, times.word_offsets, strict=True)
+        ]
+        s.marks[clip_id] = {
+            m.name: span.start_s + times.marker_offset(m.word, m.event)
+            for m in times.layout.markers
+        }
+        if times.estimated and times.layout.words:
+            s.warnings.append(
+                TimingProblem(
+                    ("clip", clip_id),
+                    "time",
+                    f"speech {clip_id} is not synthesised yet: its word and marker times are"
+                    " estimated from the text",
+                )
+            )
+
+
+def _relation_report(project: Project, s: Schedule) -> None:
+    for i, rel in enumerate(project.relations):
+        a, b = s.clip_ranges.get(rel.a), s.clip_ranges.get(rel.b)
+        if a is None or b is None:
+            continue
+        actual = relation_between(a, b)
+        if actual is not rel.relation:
+            s.warnings.append(
+                TimingProblem(
+                    ("relation", str(i)),
+                    "type",
+                    f"relation '{rel.a} {rel.relation.value} {rel.b}' does not hold:"
+                    f" the clips stand '{actual.value}'",
+                )
+            )

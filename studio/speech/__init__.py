@@ -1,0 +1,1 @@
+"""Speech: synthesis through pyttsx3/eSpeak NG, word and phoneme timings, visemes."""

@@ -1,0 +1,1 @@
+"""The multi-track timeline view (pyqtgraph)."""

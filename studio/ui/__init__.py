@@ -1,0 +1,1 @@
+"""The Qt studio: main window, docks and the session that binds them to the model."""
