@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from decimal import Decimal
 
 TIME_TOLERANCE_S = 1e-6
 """Two times closer than this are the same instant (one microsecond)."""
@@ -90,7 +91,11 @@ def format_number(x: float) -> str:
         raise ValueError(f"not a finite number: {x}")
     if x == int(x) and abs(x) < 1e15:
         return str(int(x))
-    return repr(x)
+    text = repr(x)
+    if "e" in text:
+        # EML's clock values have no exponent: write the same shortest digits positionally.
+        text = format(Decimal(text), "f")
+    return text
 
 
 def format_seconds(x_s: float) -> str:

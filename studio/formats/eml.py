@@ -53,6 +53,7 @@ def schema_problems(source: XmlSource) -> list[Problem]:
 def load(source: XmlSource, default_title: str = "Untitled") -> LoadResult:
     """Read a parsed document; raise InputError with every problem if it is not a valid project."""
     result = read_source(source, default_title)
+    result.warnings.sort(key=lambda p: p.location)
     errors = errors_only(result.warnings)
     if not errors:
         errors = schema_problems(source)

@@ -113,8 +113,7 @@ class EmlReader:
         for el in by_tag["relations"]:
             self._relations(el)
         self._check_time_ids()
-        if not self._errors():
-            self._schedule()
+        self._schedule()
         return LoadResult(self.project, [p for p in self.v.problems])
 
     def _errors(self) -> bool:
@@ -328,7 +327,12 @@ class EmlReader:
 
     def _schedule(self) -> None:
         schedule = resolve(self.project)
+        partial = self._errors()
+        defined = {name for name, _, _ in self.time_id_defs}
         for p in schedule.problems + schedule.warnings:
+            if partial and (p.unknown_ref in defined or p in schedule.warnings):
+                continue  # defined by an element that had errors of its own
+
             el, _ = self.subjects.get(p.subject, (self.source.root, ""))
             severity = Severity.ERROR if p in schedule.problems else Severity.WARNING
             if severity is Severity.WARNING and p.subject[0] != "relation":

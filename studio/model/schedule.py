@@ -27,6 +27,8 @@ class TimingProblem:
     subject: Subject
     attribute: str
     message: str
+    unknown_ref: str | None = None
+    """For an unknown time id: the id."""
 
 
 @dataclass(frozen=True)
@@ -133,7 +135,9 @@ class _Resolver:
         if definition is None:
             known = ", ".join(sorted(self.defs)) or "none defined"
             self.problems.append(
-                TimingProblem(subject, attribute, f"unknown time id '{name}' (known: {known})")
+                TimingProblem(
+                    subject, attribute, f"unknown time id '{name}' (known: {known})", name
+                )
             )
             self.values[name] = None
             return None
@@ -156,8 +160,9 @@ class _Resolver:
         return None if base is None else base + e.offset_s
 
     def clip_start(self, clip_id: str) -> float | None:
+        # No provisional memo: re-entering a clip in a cycle evaluates its time again, which
+        # meets the time id still being resolved, and time_id() reports the cycle there.
         if clip_id not in self.starts:
-            self.starts[clip_id] = None  # provisional, in case of a cycle
             clip = self.clips[clip_id]
             self.starts[clip_id] = self.expr(clip.start, ("clip", clip_id), "time")
         return self.starts[clip_id]

@@ -1,9 +1,48 @@
-"""Starting the Qt studio (placeholder until the main window lands)."""
+"""Starting the Qt studio: the application object, the first project, the event loop."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+
+from PySide6.QtWidgets import QApplication
+
+import studio
+from studio.model.project import Project
+from studio.ui.main_window import APP_NAME, MainWindow
+
+ORGANISATION = "vh-studio"
+
+
+def example_path() -> Path | None:
+    """The bundled example project (`projects_example/hello_world.eml`), if it is there."""
+    candidate = Path(studio.__file__).resolve().parents[1] / "projects_example" / "hello_world.eml"
+    return candidate if candidate.is_file() else None
+
+
+def start_window(path: Path | None) -> MainWindow:
+    """Show the main window on `path`, else the example, else an empty project.
+
+    A file that cannot be read is reported in a dialog, and the window stays on an empty
+    project: the user sees what is wrong, never a traceback.
+    """
+    window = MainWindow(Project())
+    window.show()
+    target = path if path is not None else example_path()
+    if target is not None:
+        window.open_path(target)
+    return window
 
 
 def run_studio(path: Path | None) -> int:
-    raise NotImplementedError
+    """Open the studio and run it until its window closes; the exit code (0)."""
+    app = QApplication.instance()
+    if app is None:
+        # Only the program name: the studio's own arguments are not Qt's to interpret.
+        app = QApplication(sys.argv[:1])
+    app.setApplicationName(APP_NAME)
+    app.setOrganizationName(ORGANISATION)
+    window = start_window(path)
+    code = app.exec()
+    window.deleteLater()
+    return int(code)

@@ -1,0 +1,122 @@
+"""The command line of SPEC.md, run as a user runs it: a subprocess, its output and exit code."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import EXAMPLES
+
+
+def studio(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "studio", *args], capture_output=True, text=True, timeout=60
+    )
+
+
+def test_info_json_of_the_paper_example() -> None:
+    run = studio("info", "--json", str(EXAMPLES / "hello_world.eml"))
+    assert run.returncode == 0, run.stderr
+    info = json.loads(run.stdout)
+    tracks = {t["id"]: t for t in info["tracks"]}
+    assert info["characters"] == [{"id": "actor", "name": "Actor", "loa": 2, "scale": 1.0}]
+    assert {t["kind"] for t in info["tracks"]} == {
+        "body",
+        "speech",
+        "viseme",
+        "expression",
+        "gesture",
+        "camera",
+        "light",
+        "music",
+    }
+    assert all(
+        t["character"] is None for t in info["tracks"] if t["kind"] in ("camera", "light", "music")
+    )
+
+    (voice,) = tracks["actor/speech"]["clips"]
+    assert voice["text"] == "Hello world!" and voice["name"] == "Hello world!"
+    assert [w["text"] for w in voice["words"]] == ["Hello", "world!"]
+    world_start = voice["words"][1]["start"]
+    assert voice["marks"] == {"t2": world_start}
+
+    g1, g2 = tracks["actor/gesture"]["clips"]
+    assert (g1["time"], g2["time"]) == ("t1-0.1s", "t2")
+    assert g1["handedness"] == g2["handedness"] == "right"
+    assert voice["start"] - g1["start"] == pytest.approx(0.1)
+    assert g2["start"] == pytest.approx(world_start)
+
+    (joy,) = tracks["actor/expression"]["keys"]
+    assert (joy["expression"], joy["weight"], joy["time_expr"]) == ("joy", 1.0, "t1")
+    assert joy["time"] == pytest.approx(voice["start"])
+    assert info["duration"] == pytest.approx(voice["end"])
+    assert info["relations"] == [] and info["conflicts"] == []
+    assert any("estimated" in w for w in info["warnings"])
+
+
+def test_info_text() -> None:
+    run = studio("info", str(EXAMPLES / "hello_world.eml"))
+    assert run.returncode == 0
+    assert "Hello world!" in run.stdout and "actor/gesture" in run.stdout
+
+
+def test_validate_accepts_every_example() -> None:
+    for path in sorted(EXAMPLES.glob("*.eml")):
+        run = studio("validate", str(path))
+        assert run.returncode == 0, run.stderr
+        assert "valid EML project" in run.stdout
+
+
+def test_validate_reports_each_problem_with_file_line_column(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.eml"
+    bad.write_text(
+        "<eml>\n  <gesture-key time='t9' duration='0.2' handedness='right'/>\n"
+        "  <gesture-key time='0' duration='-1' handedness='right'/>\n</eml>\n"
+    )
+    run = studio("validate", str(bad))
+    assert run.returncode == 2
+    assert run.stderr.splitlines() == [
+        f"{bad}:2:16: unknown time id 't9' (known: none defined)",
+        f"{bad}:3:25: 'duration': bad time value '-1': a duration cannot be negative",
+    ]
+    assert "Traceback" not in run.stderr
+
+
+def test_not_xml_exits_2_without_traceback(tmp_path: Path) -> None:
+    bad = tmp_path / "notes.eml"
+    bad.write_text("just some notes\n")
+    run = studio("info", "--json", str(bad))
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr.startswith(f"{bad}:1:1: not well-formed XML")
+
+
+@pytest.mark.parametrize(
+    ("args", "waits_for"),
+    [
+        (["pose", "x.eml", "--time", "1"], "animation engine"),
+        (["add", "x.eml", "--character", "John", "--animation", "walk"], "motion library"),
+        (["import", "walk.bvh", "-o", "o.eml"], "animation engine"),
+        (["direct", "x.eml"], "director"),
+        (["compose", "John waved.", "-o", "o.eml"], "composer"),
+        (["export", "x.eml", "--vrml", "o.wrl"], "exports"),
+        (["render", "x.eml", "--time", "1", "-o", "o.png"], "preview"),
+    ],
+)
+def test_commands_still_to_come_say_what_they_wait_for(args: list[str], waits_for: str) -> None:
+    run = studio(*args)
+    assert run.returncode == 2
+    assert "not available yet" in run.stderr and waits_for in run.stderr
+
+
+def test_usage_errors_exit_2() -> None:
+    run = studio("info")
+    assert run.returncode == 2 and "usage" in run.stderr.lower()
+
+
+def test_version() -> None:
+    run = studio("--version")
+    assert run.returncode == 0 and run.stdout.startswith("studio ")
