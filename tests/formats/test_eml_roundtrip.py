@@ -69,3 +69,10 @@ def test_save_is_atomic_and_keeps_a_backup(hello_world_path: Path, tmp_path: Pat
     assert b"Second version" in target.read_bytes()
     assert (tmp_path / "p.eml~").read_bytes() == first
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.eml", "p.eml~"]
+
+
+def test_studio_written_examples_are_in_canonical_form() -> None:
+    from tests.conftest import EXAMPLES
+
+    path = EXAMPLES / "walk_and_wave.eml"
+    assert to_bytes(eml.read(path).project) == path.read_bytes()
