@@ -119,7 +119,9 @@ class TimeExpr:
         return self.ref is None
 
     def shifted(self, delta_s: float) -> TimeExpr:
-        return TimeExpr(self.ref, self.offset_s + delta_s)
+        """Moved by `delta_s`, rounded to whole microseconds (the studio's tolerance), so a drag
+        of 0.3 s from `t1-0.1s` saves as `t1+0.2s`, not `t1+0.19999999999999998s`."""
+        return TimeExpr(self.ref, round(self.offset_s + delta_s, 6))
 
     def __str__(self) -> str:
         if self.ref is None:

@@ -77,7 +77,8 @@ def _cast(root: etree._Element, project: Project) -> None:
 def _clip_common(el: etree._Element, clip: Clip) -> None:
     el.set("id", clip.id)
     el.set("time", str(clip.start))
-    if clip.duration_s is not None:
+    # Speech lasts as long as it takes to say: its length is never written.
+    if clip.duration_s is not None and not isinstance(clip.content, SpeechContent):
         el.set("duration", format_seconds(clip.duration_s))
     if clip.loops != 1:
         el.set("loops", str(clip.loops))

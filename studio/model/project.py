@@ -210,7 +210,9 @@ class Project:
         self.tracks[at:at] = tracks
 
     def remove_character(self, character_id: str) -> tuple[int, Character, list[Track]]:
-        index = next(i for i, c in enumerate(self.characters) if c.id == character_id)
+        index = next((i for i, c in enumerate(self.characters) if c.id == character_id), None)
+        if index is None:
+            raise KeyError(character_id)
         character = self.characters.pop(index)
         removed = [t for t in self.tracks if t.character_id == character_id]
         self.tracks = [t for t in self.tracks if t.character_id != character_id]
