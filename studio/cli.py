@@ -168,6 +168,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # The reader of our output went away (`studio info F | head`): nothing more to say.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_OK
     except Exception as e:
         print(f"studio: internal error ({type(e).__name__}: {e}); this is a bug.", file=sys.stderr)
         if os.environ.get("STUDIO_DEBUG"):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from lxml import etree
 
 from studio.core.errors import Problem, Severity
-from studio.core.ids import is_valid_id, next_id
+from studio.core.ids import is_valid_id, next_id, unique_id
 from studio.core.time import TIME_ID_PATTERN
 from studio.formats.eml_clips import ClipReader
 from studio.formats.eml_values import Values
@@ -137,13 +137,17 @@ class EmlReader:
     # -- head, cast, props ---------------------------------------------------------------
     def _head(self, el: etree._Element) -> None:
         self.v.check_attributes(el, ())
-        settings_seen = False
+        seen: set[str] = set()
         for child in el.iterchildren(etree.Element):
+            if child.tag in ("title", "settings"):
+                if child.tag in seen:
+                    self.v.error(child, f"<head> has one <{child.tag}>")
+                    continue
+                seen.add(str(child.tag))
             if child.tag == "title":
                 self.v.check_attributes(child, ())
                 self.project.title = " ".join((child.text or "").split()) or self.project.title
-            elif child.tag == "settings" and not settings_seen:
-                settings_seen = True
+            elif child.tag == "settings":
                 self.v.check_attributes(child, (), ("frame-rate", "viseme-set"))
                 rate = self.v.number(child, "frame-rate", 30.0, low=0.0, high=1000.0, low_open=True)
                 vset = self.v.enum(child, "viseme-set", VisemeSet, VisemeSet.MINIMAL)
@@ -268,8 +272,8 @@ class EmlReader:
             return
         if not self.project.characters:
             c = DEFAULT_CHARACTER
-            character = Character(c.id, c.name, c.loa, c.scale)
-            self.ids.setdefault(character.id, elements[0])
+            character = Character(unique_id(c.id, self.ids), c.name, c.loa, c.scale)
+            self.ids[character.id] = elements[0]
             self.project.insert_character(0, character, character_tracks(character.id))
         owner = self.project.characters[0].id
         for el in elements:

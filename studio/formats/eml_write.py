@@ -1,8 +1,10 @@
 """Writing a project as EML, in one canonical form: the same project gives the same bytes.
 
 Order: head, cast, props, registration overrides, the timeline's non-empty tracks in lane
-order, relations. Attributes at their default value are left out; numbers are written in their
-shortest exact form, so a saved file reads back to exactly the same project.
+order, relations. What defines a clip's look (a shot's distance and angle, a light's colour) is
+always written; modifiers at their neutral value (scale 1, speed 1, loops 1, weight 1, linear
+interpolation) are left out. Numbers are written in their shortest exact form, so a saved file
+reads back to exactly the same project.
 """
 
 from __future__ import annotations
