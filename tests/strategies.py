@@ -135,7 +135,12 @@ def projects(draw: st.DrawFn) -> Project:
     )
     for i in range(draw(st.integers(0, 3))):
         c = Character(
-            f"ch{i}", draw(titles), draw(st.sampled_from([1, 2])), draw(st.floats(0.5, 2))
+            f"ch{i}",
+            draw(titles),
+            draw(st.sampled_from([1, 2])),
+            draw(st.floats(0.5, 2)),
+            draw(st.tuples(small, st.just(0.0), small)),
+            draw(st.floats(-180, 180)),
         )
         p.insert_character(i, c, character_tracks(c.id))
     for i in range(draw(st.integers(0, 2))):

@@ -23,7 +23,7 @@ from studio.model.project import Character, Project, Prop, Relation, Track, char
 
 T = TypeVar("T", Character, Prop)
 
-CHARACTER_FIELDS = ("name", "loa", "scale")
+CHARACTER_FIELDS = ("name", "loa", "scale", "position", "heading_deg")
 PROP_FIELDS = ("kind", "prop_class", "name", "position")
 SCALE_RANGE = (0.2, 5.0)
 """The scales the EML reader accepts (a fifth to five times the reference figure)."""
@@ -35,6 +35,17 @@ def check_character(character: Character) -> None:
     if isinstance(loa, bool) or not isinstance(loa, int) or loa not in (1, 2):
         raise ValueError(f"the level of articulation is 1 or 2, not {character.loa!r}")
     check_range(character.scale, "scale", *SCALE_RANGE)
+    check_position(character.position)
+    check_range(character.heading_deg, "heading_deg", -360.0, 360.0)
+
+
+def check_position(position: object) -> None:
+    if not (
+        isinstance(position, tuple)
+        and len(position) == 3
+        and all(isinstance(x, int | float) and math.isfinite(x) for x in position)
+    ):
+        raise ValueError(f"a position is three finite numbers (x, y, z), not {position!r}")
 
 
 def check_prop(prop: Prop) -> None:
@@ -43,13 +54,7 @@ def check_prop(prop: Prop) -> None:
         raise ValueError(f"unknown prop class {prop.prop_class!r}")
     if not isinstance(prop.name, str):
         raise ValueError(f"a prop's name is text, not {prop.name!r}")
-    position = prop.position
-    if not (
-        isinstance(position, tuple)
-        and len(position) == 3
-        and all(isinstance(x, int | float) and math.isfinite(x) for x in position)
-    ):
-        raise ValueError(f"a position is three finite numbers (x, y, z), not {position!r}")
+    check_position(prop.position)
 
 
 class AddCharacter(Command):
@@ -122,7 +127,7 @@ class RemoveCharacter(Command):
 
 
 class SetCharacterField(Command):
-    """Sets a character's `name`, `loa` (1 or 2) or `scale`."""
+    """Sets a character's `name`, `loa` (1 or 2), `scale`, `position` or `heading_deg`."""
 
     def __init__(self, character_id: str, field: str, value: Any) -> None:
         self.character_id, self.field, self.value = character_id, field, value

@@ -159,14 +159,17 @@ class EmlReader:
                 self.v.unknown_element(child, "head", ("title", "settings", "meta"))
 
     def _character(self, el: etree._Element) -> None:
-        self.v.check_attributes(el, ("id",), ("name", "loa", "scale"))
+        self.v.check_attributes(el, ("id",), ("name", "loa", "scale", "position", "heading"))
         ident = el.get("id")
         if ident is None or not self._claim_id(el, ident):
             return
         name = el.get("name") or ident.capitalize()
         loa = self.v.integer(el, "loa", 2, low=1, high=2)
         scale = self.v.number(el, "scale", 1.0, low=0.2, high=5.0)
-        character = Character(ident, name, loa or 2, scale or 1.0)
+        pos = self.v.vector(el, "position", 3, (0.0, 0.0, 0.0))
+        heading = self.v.number(el, "heading", 0.0, low=-360.0, high=360.0)
+        x, y, z = pos if pos is not None else (0.0, 0.0, 0.0)
+        character = Character(ident, name, loa or 2, scale or 1.0, (x, y, z), heading or 0.0)
         self.project.insert_character(
             len(self.project.characters), character, character_tracks(ident)
         )

@@ -61,6 +61,9 @@ def _cast(root: etree._Element, project: Project) -> None:
     for c in project.characters:
         el = etree.SubElement(root, "character", {"id": c.id, "name": c.name, "loa": str(c.loa)})
         _set(el, "scale", _num(c.scale, 1.0))
+        if any(c.position):
+            el.set("position", _vec(c.position))
+        _set(el, "heading", _num(c.heading_deg, 0.0))
     for p in project.props:
         el = etree.SubElement(
             root, "prop", {"id": p.id, "kind": p.kind, "class": p.prop_class.value}

@@ -32,12 +32,15 @@ SCHEMA_VERSION = 1
 
 @dataclass
 class Character:
-    """An H-Anim virtual human. `scale` multiplies the reference figure's proportions."""
+    """An H-Anim virtual human. `scale` multiplies the reference figure's proportions; the
+    figure stands at `position` (metres, on the floor) facing `heading_deg` about +Y from +Z."""
 
     id: str
     name: str
     loa: int = 2
     scale: float = 1.0
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    heading_deg: float = 0.0
 
 
 @dataclass
