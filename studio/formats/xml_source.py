@@ -26,6 +26,9 @@ _TAG_SCAN = re.compile(
 )
 
 
+_DOCTYPE = re.compile(rb"<!--.*?-->|(<!DOCTYPE)", re.DOTALL)
+
+
 def _size_text(n: int) -> str:
     for unit, size in (("GB", 1 << 30), ("MB", 1 << 20), ("KB", 1 << 10)):
         if n >= size:
@@ -71,7 +74,7 @@ class XmlSource:
         return Problem(self.location(element, attribute), message, severity)
 
 
-def _index(text: str, root: etree._Element) -> dict[etree._Element, int]:
+def index_elements(text: str, root: etree._Element) -> dict[etree._Element, int]:
     starts = [m.start() for m in _TAG_SCAN.finditer(text) if m.group(1)]
     elements = list(root.iter(tag=etree.Element))
     if len(starts) != len(elements):
@@ -95,6 +98,14 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
             1,
             f"file is {_size_text(len(data))}, over the {_size_text(MAX_FILE_BYTES)} limit",
         )
+    doctype = next((m for m in _DOCTYPE.finditer(data) if m.group(1)), None)
+    if doctype:
+        # Refused before lxml sees it: an external subset would otherwise be read from disk.
+        line = data.count(b"\n", 0, doctype.start(1)) + 1
+        column = doctype.start(1) - (data.rfind(b"\n", 0, doctype.start(1)) + 1) + 1
+        raise InputError.at(
+            name, line, column, "DOCTYPE declarations are not allowed in EML (no DTDs, no entities)"
+        )
     parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,
@@ -102,7 +113,6 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
         dtd_validation=False,
         huge_tree=False,
         remove_comments=False,
-        collect_ids=False,
     )
     try:
         root = etree.fromstring(data, parser)
@@ -118,7 +128,7 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
     docinfo = root.getroottree().docinfo
     text = _decode(data, docinfo.encoding)
     line_starts = [0] + [m.end() for m in re.finditer("\n", text)]
-    source = XmlSource(name, text, root, line_starts, _index(text, root))
+    source = XmlSource(name, text, root, line_starts, index_elements(text, root))
     if docinfo.internalDTD is not None or docinfo.doctype:
         offset = text.find("<!DOCTYPE")
         raise InputError(

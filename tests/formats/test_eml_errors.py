@@ -128,6 +128,13 @@ CASES = [
         "DOCTYPE declarations are not allowed",
     ),
     (
+        "external_dtd_is_never_read",
+        b'<?xml version="1.0"?>\n<!DOCTYPE eml SYSTEM "file:///etc/passwd">\n<eml/>',
+        2,
+        1,
+        "DOCTYPE",
+    ),
+    (
         "external_entity",
         b'<?xml version="1.0"?>\n<!DOCTYPE eml [<!ENTITY x SYSTEM "file:///etc/passwd">]>\n'
         b"<eml><voice-text>&x;</voice-text></eml>",
