@@ -1,0 +1,338 @@
+"""The prop catalogue (CONFUCIUS §4.4) and placing props at a virtual human's space sites (§4.3).
+
+studio/data/props.json holds one entry per kind of prop:
+
+- ``class``: "small" (handled: cup, ball), "big" (source or goal of an action: table, desk) or
+  "stage" (has an inside: house), as `PropClass` spells them.
+- ``geometry``: what an exporter or renderer draws, a list of primitives ``{"shape": "box" |
+  "cylinder" | "sphere", "size": [x, y, z], "offset": [x, y, z]}`` in metres. ``size`` is the
+  primitive's extent along each axis (a cylinder stands on Y with diameter ``size[0]``; a
+  sphere's diameter is ``size[0]``), ``offset`` its centre.
+- ``space_sites``: x_front, x_back, x_left, x_right, x_on, x_under and, where the prop has an
+  inside, x_in, as positions. x_front etc. lie on the floor where a figure (or another prop)
+  would stand beside the prop; x_on is the top surface; x_under the floor beneath it.
+- ``grasp_sites`` (name → position) and ``grasps``, the site–purpose pairs: each names a grasp
+  site, a purpose ("pick_up", "open", "push", ...), the hand posture of
+  studio/data/hand_postures.json it takes, and the ``approach`` space site the actor stands at
+  first (x_front unless given). Stage props have none.
+- ``user_side`` (x_front unless given): the side a figure uses the prop from, the side that
+  turns towards a character when the prop is placed beside it. A desk's user sits at its
+  x_back, where its drawer opens to (the paper's Fig. 10).
+
+Everything is in the prop's own frame: Y up, front = +Z, +X the prop's left (as a figure's),
+origin on the floor under its centre. ``hypernyms`` maps kinds the catalogue lacks ("glass")
+to kinds it has ("cup"), as the paper uses WordNet's hypernymy to reuse a cup's grasp for a mug.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from importlib import resources
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from studio.core.errors import UsageError
+from studio.engine import quaternion as quat
+from studio.engine.humanoid import Skeleton
+from studio.engine.sites import SPACE_SITES, canonical_site_name, site_position
+from studio.model.kinds import PropClass
+from studio.model.project import Prop
+
+Float = NDArray[np.float64]
+Vec3 = tuple[float, float, float]
+
+PROP_SPACE_SITES = ("x_front", "x_back", "x_left", "x_right", "x_on", "x_under", "x_in")
+SHAPES = ("box", "cylinder", "sphere")
+_Y = np.array([0.0, 1.0, 0.0])
+
+
+class UnknownPropError(UsageError):
+    """A kind of prop the catalogue neither has nor knows a hypernym of."""
+
+
+class UnknownPurposeError(UsageError):
+    """A purpose (or posture) no grasp site–purpose pair of a prop offers."""
+
+
+class RigidTransform(NamedTuple):
+    """Rotation (..., 4) then translation (..., 3) m: maps a frame's points into its parent's."""
+
+    rotation: Float
+    translation: Float
+
+    @classmethod
+    def identity(cls) -> RigidTransform:
+        return cls(quat.identity(), np.zeros(3))
+
+    @classmethod
+    def of(cls, rotation: ArrayLike, translation: ArrayLike) -> RigidTransform:
+        return cls(np.asarray(rotation, np.float64), np.asarray(translation, np.float64))
+
+    def apply(self, point_m: ArrayLike) -> Float:
+        """Points (..., 3) of this frame in the parent frame, broadcast over leading axes."""
+        return quat.rotate(self.rotation, point_m) + self.translation
+
+    def compose(self, inner: RigidTransform) -> RigidTransform:
+        """self ∘ inner: `inner`'s frame expressed through this one."""
+        return RigidTransform(
+            quat.multiply(self.rotation, inner.rotation), self.apply(inner.translation)
+        )
+
+    def inverse(self) -> RigidTransform:
+        back = quat.conjugate(self.rotation)
+        return RigidTransform(back, -quat.rotate(back, self.translation))
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """One drawable part of a prop: extent `size_m` (x, y, z) centred at `offset_m`."""
+
+    shape: str
+    size_m: Vec3
+    offset_m: Vec3
+
+
+@dataclass(frozen=True)
+class GraspPair:
+    """A grasp site–purpose pair: where the hand goes, with which posture, standing where."""
+
+    site: str
+    purpose: str
+    posture: str
+    approach: str = "x_front"
+
+
+@dataclass(frozen=True)
+class PropEntry:
+    """One kind of prop of the catalogue; positions in metres in the prop's own frame."""
+
+    kind: str
+    prop_class: PropClass
+    description: str
+    geometry: tuple[Primitive, ...]
+    space_sites: Mapping[str, Vec3]
+    grasp_sites: Mapping[str, Vec3]
+    grasps: tuple[GraspPair, ...]
+    user_side: str = "x_front"
+
+    def site(self, name: str) -> Float:
+        """Position (3,) of a space site or grasp site of this prop."""
+        position = self.space_sites.get(name, self.grasp_sites.get(name))
+        if position is None:
+            raise UsageError(f"a {self.kind} has no site {name!r}")
+        return np.array(position, dtype=np.float64)
+
+    def purposes(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(g.purpose for g in self.grasps))
+
+    def grasp(self, purpose: str, posture: str | None = None) -> GraspPair:
+        """The first pair for `purpose` (and `posture`, if given)."""
+        for pair in self.grasps:
+            if pair.purpose == purpose and posture in (None, pair.posture):
+                return pair
+        offered = ", ".join(self.purposes()) or "none"
+        wanted = purpose if posture is None else f"{purpose} with {posture}"
+        raise UnknownPurposeError(
+            f"a {self.kind} cannot be handled to {wanted} (offers: {offered})"
+        )
+
+    def bounds_m(self) -> tuple[Float, Float]:
+        """Lowest and highest corner (3,) of the geometry's bounding box."""
+        centre = np.array([p.offset_m for p in self.geometry])
+        half = 0.5 * np.array([p.size_m for p in self.geometry])
+        return (centre - half).min(axis=0), (centre + half).max(axis=0)
+
+    @property
+    def height_m(self) -> float:
+        return float(self.bounds_m()[1][1])
+
+
+class Resolution(NamedTuple):
+    """What `PropCatalogue.resolve` found: the entry, and a note if it stands in via a hypernym."""
+
+    entry: PropEntry
+    kind: str
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class PropCatalogue:
+    """The catalogue's entries by kind and its hypernym table."""
+
+    entries: Mapping[str, PropEntry]
+    hypernyms: Mapping[str, str]
+
+    def kinds(self) -> tuple[str, ...]:
+        return tuple(self.entries)
+
+    def __contains__(self, kind: object) -> bool:
+        return kind in self.entries
+
+    def __getitem__(self, kind: str) -> PropEntry:
+        return self.resolve(kind).entry
+
+    def resolve(self, kind: str) -> Resolution:
+        """The entry of `kind`, or of its nearest hypernym the catalogue has (with a note)."""
+        key = kind.strip().lower().replace(" ", "_")
+        chain = [key]
+        while chain[-1] not in self.entries:
+            above = self.hypernyms.get(chain[-1])
+            if above is None or above in chain:
+                raise UnknownPropError(
+                    f"the prop catalogue has no {kind!r} and no kind it is a kind of"
+                )
+            chain.append(above)
+        if len(chain) == 1:
+            return Resolution(self.entries[key], kind)
+        path = " is a ".join(chain)
+        note = f"no {key!r} in the prop catalogue; using {chain[-1]!r} ({path})"
+        return Resolution(self.entries[chain[-1]], kind, note)
+
+
+def _vec3(values: Any) -> Vec3:
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
+
+
+def _entry(kind: str, raw: Mapping[str, Any]) -> PropEntry:
+    geometry = tuple(
+        Primitive(p["shape"], _vec3(p["size"]), _vec3(p["offset"])) for p in raw["geometry"]
+    )
+    grasps = tuple(
+        GraspPair(g["site"], g["purpose"], g["posture"], g.get("approach", "x_front"))
+        for g in raw.get("grasps", ())
+    )
+    entry = PropEntry(
+        kind=kind,
+        prop_class=PropClass(raw["class"]),
+        description=raw.get("description", ""),
+        geometry=geometry,
+        space_sites={k: _vec3(v) for k, v in raw["space_sites"].items()},
+        grasp_sites={k: _vec3(v) for k, v in raw.get("grasp_sites", {}).items()},
+        grasps=grasps,
+        user_side=raw.get("user_side", "x_front"),
+    )
+    _check(entry)
+    return entry
+
+
+def _check(entry: PropEntry) -> None:
+    """Catch a slip in props.json when it is read rather than when a prop is handled."""
+    problems = [f"shape {p.shape!r}" for p in entry.geometry if p.shape not in SHAPES]
+    problems += [f"space site {s!r}" for s in entry.space_sites if s not in PROP_SPACE_SITES]
+    problems += [f"grasp site {g.site!r}" for g in entry.grasps if g.site not in entry.grasp_sites]
+    sides = [g.approach for g in entry.grasps] + [entry.user_side]
+    problems += [f"approach {s!r}" for s in sides if s not in entry.space_sites]
+    if entry.prop_class is PropClass.STAGE and entry.grasps:
+        problems.append("grasp pairs on a stage prop")
+    if problems:
+        raise ValueError(f"props.json: {entry.kind}: unknown " + ", ".join(problems))
+
+
+@lru_cache(maxsize=1)
+def catalogue() -> PropCatalogue:
+    """The catalogue of studio/data/props.json, read once."""
+    text = resources.files("studio.data").joinpath("props.json").read_text("utf-8")
+    data = json.loads(text)
+    entries = {kind: _entry(kind, raw) for kind, raw in data["props"].items()}
+    return PropCatalogue(entries, dict(data.get("hypernyms", {})))
+
+
+class ApproachSite(NamedTuple):
+    """Where an actor stands to handle a prop, in the prop's frame: a site, and facing the prop.
+
+    `heading_rad` is the actor's turn about +Y from facing the prop's +Z.
+    """
+
+    site: str
+    position_m: Float
+    heading_rad: float
+
+    def in_world(self, prop_transform: RigidTransform) -> RigidTransform:
+        """The actor's ground point and heading in the world, for a prop placed there."""
+        heading = quat.from_axis_angle(_Y, self.heading_rad)
+        return prop_transform.compose(RigidTransform(heading, self.position_m))
+
+
+def approach_site(entry: PropEntry, purpose: str | None = None) -> ApproachSite:
+    """Where to stand for `purpose` (the desk's x_back to "open"); the user side if None."""
+    site = entry.user_side if purpose is None else entry.grasp(purpose).approach
+    position = entry.site(site)
+    toward = -position
+    heading = math.atan2(toward[0], toward[2]) if np.hypot(toward[0], toward[2]) > 1e-9 else 0.0
+    return ApproachSite(site, position, heading)
+
+
+class Placement(NamedTuple):
+    """Where `place_at_site` put a prop: the site used and the prop's world transform (...)."""
+
+    site: str
+    transform: RigidTransform
+
+    def moved(self, prop: Prop) -> Prop:
+        """A copy of `prop` at this (single-frame) placement's position."""
+        x, y, z = (float(v) for v in np.reshape(self.transform.translation, (-1, 3))[0])
+        return replace(prop, position=(x, y, z))
+
+
+def stage_site(site: str) -> str:
+    """The far counterpart of a near space site (x_front -> x_far_front), where stage props go."""
+    if site.startswith("x_far_") or f"x_far_{site[2:]}" not in SPACE_SITES:
+        return site
+    return f"x_far_{site[2:]}"
+
+
+def place_at_site(
+    skeleton: Skeleton,
+    root_translation: ArrayLike,
+    root_rotation: ArrayLike,
+    site_name: str,
+    prop: Prop | PropEntry,
+    purpose: str | None = None,
+) -> Placement:
+    """Put a prop at a character's space site, its user side (or `purpose`'s approach) towards it.
+
+    `root_translation` (..., 3) m and `root_rotation` (..., 4) are the HumanoidRoot's, as
+    `Skeleton.global_transforms` takes them; the prop stands on the floor at the site, turned
+    about +Y. A stage prop asked for a near site goes to the far one (x_front -> x_far_front).
+    A prop at x_bottom or x_far_top, with no way towards the character, takes its heading.
+    """
+    entry, prop_class = _entry_of(prop)
+    site = canonical_site_name(site_name)
+    if site not in SPACE_SITES:
+        raise UsageError(f"{site_name!r} is not a space site around a character")
+    if prop_class is PropClass.STAGE:
+        site = stage_site(site)
+    root_rotation = np.asarray(root_rotation, np.float64)
+    local = skeleton.rest_rotations(root_rotation.shape[:-1])
+    local[..., 0, :] = root_rotation
+    pose = skeleton.global_transforms(local, root_translation)
+    position = site_position(skeleton, pose, site)
+    ground = site_position(skeleton, pose, "x_bottom")
+    toward = ground - position
+    side = approach_site(entry, purpose) if entry is not None else None
+    side_yaw = 0.0 if side is None else math.atan2(side.position_m[0], side.position_m[2])
+    facing = quat.rotate(pose.global_rotations[..., 0, :], np.array([0.0, 0.0, 1.0]))
+    level = np.hypot(toward[..., 0], toward[..., 2]) > 1e-9
+    yaw = np.where(
+        level,
+        np.arctan2(toward[..., 0], toward[..., 2]) - side_yaw,
+        np.arctan2(facing[..., 0], facing[..., 2]),
+    )
+    return Placement(site, RigidTransform(quat.from_axis_angle(_Y, yaw), position))
+
+
+def _entry_of(prop: Prop | PropEntry) -> tuple[PropEntry | None, PropClass]:
+    if isinstance(prop, PropEntry):
+        return prop, prop.prop_class
+    try:
+        entry = catalogue().resolve(prop.kind).entry
+    except UnknownPropError:
+        return None, prop.prop_class
+    return entry, entry.prop_class
