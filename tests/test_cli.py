@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
@@ -97,9 +98,6 @@ def test_not_xml_exits_2_without_traceback(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("args", "waits_for"),
     [
-        (["pose", "x.eml", "--time", "1"], "animation engine"),
-        (["add", "x.eml", "--character", "John", "--animation", "walk"], "motion library"),
-        (["import", "walk.bvh", "-o", "o.eml"], "animation engine"),
         (["direct", "x.eml"], "director"),
         (["compose", "John waved.", "-o", "o.eml"], "composer"),
         (["export", "x.eml", "--vrml", "o.wrl"], "exports"),
@@ -120,3 +118,53 @@ def test_usage_errors_exit_2() -> None:
 def test_version() -> None:
     run = studio("--version")
     assert run.returncode == 0 and run.stdout.startswith("studio ")
+
+
+def test_import_then_pose_json(tmp_path: Path) -> None:
+    from tests.conftest import REFERENCE
+
+    nancy = REFERENCE / "animations" / "nancy_h-anim.wrl"
+    if not nancy.is_file():
+        pytest.skip("shared/reference is not here")
+    out = tmp_path / "nancy.eml"
+    run = studio("import", str(nancy), "-o", str(out))
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in (tmp_path / "nancy.assets").iterdir()) == [
+        "nancy_jump.motion.json",
+        "nancy_run.motion.json",
+        "nancy_stand.motion.json",
+        "nancy_walk.motion.json",
+    ]
+    info = json.loads(studio("info", "--json", str(out)).stdout)
+    (track,) = [t for t in info["tracks"] if t.get("clips") and t["kind"] == "body"]
+    assert [c["name"] for c in track["clips"]] == [
+        "nancy_stand",
+        "nancy_walk",
+        "nancy_run",
+        "nancy_jump",
+    ]
+    ends = [(c["start"], c["end"]) for c in track["clips"]]
+    assert all(a[1] == pytest.approx(b[0]) for a, b in itertools.pairwise(ends))
+
+    run = studio("pose", str(out), "--time", "1.0", "--json")
+    assert run.returncode == 0, run.stderr
+    pose = json.loads(run.stdout)
+    joints = pose["characters"]["actor"]
+    assert pose["time"] == 1.0
+    assert len([k for k in joints if k != "face"]) == 71  # every LOA2 joint
+    assert len(joints["HumanoidRoot"]["translation"]) == 3
+    knee = joints["l_knee"]["rotation"]
+    assert len(knee) == 4 and abs(knee[3]) > 0.05  # the walk bends the knee
+    assert joints["face"] == {"viseme": {}, "expression": {}}
+
+
+def test_pose_of_the_paper_example_reports_joy_on_the_face() -> None:
+    run = studio("pose", str(EXAMPLES / "hello_world.eml"), "--time", "0.5", "--json")
+    assert run.returncode == 0, run.stderr
+    face = json.loads(run.stdout)["characters"]["actor"]["face"]
+    assert face["expression"] == {"joy": 1.0}
+
+
+def test_import_of_a_missing_file_exits_2(tmp_path: Path) -> None:
+    run = studio("import", str(tmp_path / "none.bvh"), "-o", str(tmp_path / "o.eml"))
+    assert run.returncode == 2 and "no such file" in run.stderr

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from studio import __version__
+from studio.cli import engine_cmds
 from studio.core.errors import InputError, StudioError, UsageError
 
 EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
@@ -22,9 +23,6 @@ EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
 # Commands of SPEC.md whose capability has not landed yet, and what they wait for.
 PENDING = {
     "compose": ("natural language to timeline", "the natural-language composer (issue 6)"),
-    "pose": ("the evaluated pose of every character", "the animation engine (issue 3)"),
-    "add": ("add a library animation as a clip", "the animation engine's motion library (issue 3)"),
-    "import": ("import H-Anim VRML97, X3D and BVH motion", "the animation engine (issue 3)"),
     "direct": ("camera, lights and music from emotion", "the environment director (issue 5)"),
     "export": ("export VRML97 / X3D worlds", "the exports (issue 7)"),
     "render": ("render one preview frame off screen", "the 3D preview (issue 9)"),
@@ -32,13 +30,19 @@ PENDING = {
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
+    from studio.engine.registration import find_conflicts
     from studio.formats import eml
     from studio.model.schedule import resolve
     from studio.model.summary import summarize, summary_text
 
     result = eml.read(args.file)
     extra = [p.format() for p in eml.warnings_of(result)]
-    info = summarize(result.project, resolve(result.project), extra)
+    schedule = resolve(result.project)
+    conflicts = [
+        {"a": c.a, "b": c.b, "joints": list(c.joints), "character": c.character}
+        for c in find_conflicts(result.project, result.library, schedule)
+    ]
+    info = summarize(result.project, schedule, extra, conflicts)
     if args.json:
         json.dump(info, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -94,20 +98,33 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("text")
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
     p.add_argument("--into", metavar="IN.eml")
-    p = sub.add_parser("pose", help=PENDING["pose"][0])
+    p = sub.add_parser("pose", help="the evaluated pose of every character at a time")
     p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--time", type=float, required=True)
-    p.add_argument("--json", action="store_true")
-    p = sub.add_parser("add", help=PENDING["add"][0])
+    p.add_argument("--time", type=float, required=True, metavar="T", help="seconds")
+    p.add_argument("--json", action="store_true", help="one JSON object (SPEC.md)")
+    p.set_defaults(run=engine_cmds.cmd_pose)
+    p = sub.add_parser(
+        "add",
+        help="add a library animation as a clip (creates FILE if missing)",
+        description="Adds ANIM for the character NAME (created if missing) on the body track its"
+        " joints call for, at --start seconds, or after that track's last clip.",
+    )
     p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--character", required=True)
-    p.add_argument("--animation", required=True)
-    p.add_argument("--start", type=float, default=0.0)
-    p.add_argument("--loops", type=int, default=1)
-    p = sub.add_parser("import", help=PENDING["import"][0])
+    p.add_argument("--character", required=True, metavar="NAME")
+    p.add_argument("--animation", required=True, metavar="ANIM")
+    p.add_argument("--start", type=float, default=None, metavar="T")
+    p.add_argument("--loops", type=int, default=1, metavar="N")
+    p.set_defaults(run=engine_cmds.cmd_add)
+    p = sub.add_parser(
+        "import",
+        help="import H-Anim VRML97 (.wrl, .wrl.gz), X3D (.x3d) or BVH (.bvh) motion",
+        description="Imports every animation in MOTION into the project's library (motion files"
+        " in OUT.assets/) and places each as a clip, one after another.",
+    )
     p.add_argument("motion", metavar="MOTION")
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
-    p.add_argument("--into", metavar="IN.eml")
+    p.add_argument("--into", metavar="IN.eml", help="add to this project (default: a new one)")
+    p.set_defaults(run=engine_cmds.cmd_import)
     p = sub.add_parser("direct", help=PENDING["direct"][0])
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml")
@@ -129,7 +146,9 @@ def _gui_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="studio",
         description="Opens the studio on FILE, or on the bundled example project."
-        " Commands: " + ", ".join(["info", "validate", *PENDING]) + " (studio COMMAND --help).",
+        " Commands: "
+        + ", ".join(["info", "validate", "pose", "add", "import", *PENDING])
+        + " (studio COMMAND --help).",
     )
     parser.add_argument("--version", action="version", version=f"studio {__version__}")
     parser.add_argument("file", nargs="?", metavar="FILE.eml")
@@ -143,7 +162,7 @@ def _open_studio(file: str | None) -> int:
 
 
 def _dispatch(argv: Sequence[str]) -> int:
-    commands = {"info", "validate", *PENDING}
+    commands = {"info", "validate", "pose", "add", "import", *PENDING}
     if argv and argv[0] in commands:
         args = _subcommands().parse_args(argv)
         code: int = args.run(args)

@@ -201,19 +201,21 @@ class Skeleton:
             raise ValueError(f"expected rotations (..., {len(self.names)}, 4), got {local.shape}")
         frames = local.shape[:-2]
         shift = np.zeros(3) if root_translation is None else np.asarray(root_translation, float)
-        rotations = np.empty_like(local)
-        positions = np.empty((*frames, len(self.names), 3), dtype=np.float64)
-        rotations[..., 0, :] = local[..., 0, :]
-        positions[..., 0, :] = self.centers[0] + np.broadcast_to(shift, (*frames, 3))
+        # Joint-major copies (J, ..., 4): each level's gathers then read contiguous blocks.
+        local_j = np.ascontiguousarray(np.moveaxis(local, -2, 0))
+        rotations = np.empty_like(local_j)
+        positions = np.empty((len(self.names), *frames, 3), dtype=np.float64)
+        rotations[0] = local_j[0]
+        positions[0] = self.centers[0] + np.broadcast_to(shift, (*frames, 3))
         offsets = self.centers - self.centers[np.maximum(self.parents, 0)]
+        extra = (None,) * len(frames)
         for level in self._levels[1:]:
             parent = self.parents[level]
-            parent_rotation = rotations[..., parent, :]
-            rotations[..., level, :] = quat.multiply(parent_rotation, local[..., level, :])
-            positions[..., level, :] = positions[..., parent, :] + quat.rotate(
-                parent_rotation, offsets[level]
-            )
-        return PoseResult(rotations, positions)
+            parent_rotation = rotations[parent]
+            rotations[level] = quat.multiply(parent_rotation, local_j[level])
+            step = offsets[level][(slice(None), *extra, slice(None))]
+            positions[level] = positions[parent] + quat.rotate(parent_rotation, step)
+        return PoseResult(np.moveaxis(rotations, 0, -2), np.moveaxis(positions, 0, -2))
 
     def rest_pose(self) -> PoseResult:
         """Forward kinematics of the rest pose: identity rotations, centres where they rest."""

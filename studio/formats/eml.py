@@ -6,6 +6,7 @@ RELAX NG schema that ships in studio/data/eml.rng. Saving is atomic and keeps a 
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from importlib import resources
 from pathlib import Path
@@ -14,6 +15,8 @@ from lxml import etree
 
 from studio.core.atomic import atomic_write_bytes
 from studio.core.errors import InputError, Problem, Severity, errors_only
+from studio.engine.library import builtin_library
+from studio.engine.motion_json import read_motion_text
 from studio.formats.eml_read import LoadResult, read_source
 from studio.formats.eml_write import to_bytes
 from studio.formats.xml_source import XmlSource, parse_bytes, read_file
@@ -50,21 +53,53 @@ def schema_problems(source: XmlSource) -> list[Problem]:
     return problems
 
 
-def load(source: XmlSource, default_title: str = "Untitled") -> LoadResult:
-    """Read a parsed document; raise InputError with every problem if it is not a valid project."""
-    result = read_source(source, default_title)
+def _load_motions(result: LoadResult, base: Path) -> None:
+    """Read the project's imported motion files (paths relative to the project file)."""
+    motions = []
+    problems = []
+    for ref in result.project.motions:
+        place = result.motion_locations[ref.name]
+        path = base / ref.src
+        try:
+            motion = read_motion_text(path.read_text(encoding="utf-8"), str(path))
+        except OSError as e:
+            problems.append(Problem(place, f"cannot read motion file {path}: {e.strerror}"))
+            continue
+        except InputError as e:
+            problems.extend(Problem(place, f"motion file {p.format()}") for p in e.problems)
+            continue
+        motions.append(dataclasses.replace(motion, name=ref.name))
+    if problems:
+        raise InputError(problems)
+    result.library = builtin_library().with_motions(motions)
+
+
+def load(
+    source: XmlSource, default_title: str = "Untitled", base: Path | None = None
+) -> LoadResult:
+    """Read a parsed document; raise InputError with every problem if it is not a valid project.
+
+    With `base` (the project file's folder) the project's imported motions are read too;
+    without it their names are taken on trust.
+    """
+    known = frozenset(builtin_library())
+    result = read_source(source, default_title, known)
     result.warnings.sort(key=lambda p: p.location)
     errors = errors_only(result.warnings)
     if not errors:
         errors = schema_problems(source)
     if errors:
         raise InputError(errors)
+    if base is not None:
+        _load_motions(result, base)
+    else:
+        result.library = builtin_library()
     return result
 
 
 def read(path: Path | str) -> LoadResult:
     """Load an EML project file; InputError lists each problem as `FILE:LINE:COL: message`."""
-    return load(read_file(path), Path(path).stem or "Untitled")
+    return load(read_file(path), Path(path).stem or "Untitled", Path(path).resolve().parent)
 
 
 def read_bytes(data: bytes, name: str = "<memory>") -> LoadResult:

@@ -7,24 +7,27 @@ same document, so the two cannot drift apart unnoticed.
 
 from __future__ import annotations
 
+import difflib
 import re
 from dataclasses import dataclass, field
 
 from lxml import etree
 
-from studio.core.errors import Problem, Severity
+from studio.core.errors import Problem, Severity, SourceLocation
 from studio.core.ids import is_valid_id, next_id, unique_id
 from studio.core.time import TIME_ID_PATTERN
+from studio.engine.library import MotionLibrary
 from studio.formats.eml_clips import ClipReader
 from studio.formats.eml_values import Values
 from studio.formats.xml_source import XmlSource
 from studio.model.allen import AllenRelation
-from studio.model.content import ID_PREFIX
+from studio.model.content import ID_PREFIX, AnimationContent
 from studio.model.kinds import BodyChannel, PropClass, TrackKind, VisemeSet
 from studio.model.project import (
     SCHEMA_VERSION,
     Character,
     Clip,
+    MotionRef,
     Project,
     Prop,
     Relation,
@@ -48,6 +51,7 @@ ROOT_ELEMENTS = (
     "head",
     "character",
     "prop",
+    "motion",
     "registration",
     "timeline",
     "relations",
@@ -60,11 +64,22 @@ _TIME_ID_RE = re.compile(rf"^{TIME_ID_PATTERN}$")
 class LoadResult:
     project: Project
     warnings: list[Problem] = field(default_factory=list)
+    motion_locations: dict[str, SourceLocation] = field(default_factory=dict)
+    """Where each <motion> reference stands, for messages about its file."""
+    library: MotionLibrary = field(default_factory=MotionLibrary)
+    """The motion library this project plays with: built-in animations plus its imports."""
 
 
 class EmlReader:
-    def __init__(self, source: XmlSource, default_title: str = "Untitled") -> None:
+    def __init__(
+        self,
+        source: XmlSource,
+        default_title: str = "Untitled",
+        known_animations: frozenset[str] | None = None,
+    ) -> None:
         self.source = source
+        self.known_animations = known_animations
+        self.motion_elements: dict[str, etree._Element] = {}
         self.v = Values(source)
         self.project = Project(title=default_title)
         self.clips = ClipReader(self.v, self.project)
@@ -104,6 +119,8 @@ class EmlReader:
             self._character(el)
         for el in by_tag["prop"]:
             self._prop(el)
+        for el in by_tag["motion"]:
+            self._motion_ref(el)
         for el in by_tag["registration"]:
             self._registration(el)
         for el in by_tag["timeline"]:
@@ -113,8 +130,10 @@ class EmlReader:
         for el in by_tag["relations"]:
             self._relations(el)
         self._check_time_ids()
+        self._check_animations()
         self._schedule()
-        return LoadResult(self.project, [p for p in self.v.problems])
+        places = {n: self.source.location(el, "src") for n, el in self.motion_elements.items()}
+        return LoadResult(self.project, list(self.v.problems), places)
 
     def _errors(self) -> bool:
         return any(p.severity is Severity.ERROR for p in self.v.problems)
@@ -187,6 +206,29 @@ class EmlReader:
                 ident, el.get("kind", ""), pclass or PropClass.SMALL, el.get("name", ""), (x, y, z)
             )
         )
+
+    def _motion_ref(self, el: etree._Element) -> None:
+        if not self.v.check_attributes(el, ("name", "src")):
+            return
+        name, src = el.get("name", ""), el.get("src", "")
+        if not name.strip() or not src.strip():
+            self.v.error(el, "a <motion> needs a name and the path of its motion file")
+        elif name in self.motion_elements:
+            self.v.error(el, f"the project already has a motion named '{name}'", "name")
+        else:
+            self.motion_elements[name] = el
+            self.project.motions.append(MotionRef(name, src))
+
+    def _check_animations(self) -> None:
+        if self.known_animations is None:
+            return
+        known = self.known_animations | set(self.motion_elements)
+        for _, clip in self.project.clips():
+            if isinstance(clip.content, AnimationContent) and clip.content.animation not in known:
+                el, _ = self.subjects[("clip", clip.id)]
+                hint = difflib.get_close_matches(clip.content.animation, sorted(known), 3, 0.5)
+                also = f" (did you mean {', '.join(hint)}?)" if hint else ""
+                self.v.error(el, f"unknown animation '{clip.content.animation}'{also}", "name")
 
     def _registration(self, el: etree._Element) -> None:
         self.v.check_attributes(el, ("animation",))
@@ -349,6 +391,11 @@ class EmlReader:
             )
 
 
-def read_source(source: XmlSource, default_title: str = "Untitled") -> LoadResult:
-    """The project in `source`; `default_title` names it when its <head> has no <title>."""
-    return EmlReader(source, default_title).read()
+def read_source(
+    source: XmlSource,
+    default_title: str = "Untitled",
+    known_animations: frozenset[str] | None = None,
+) -> LoadResult:
+    """The project in `source`; `default_title` names it when its <head> has no <title>;
+    animations not in `known_animations` (when given) nor imported by the project are errors."""
+    return EmlReader(source, default_title, known_animations).read()

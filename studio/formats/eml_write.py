@@ -72,6 +72,8 @@ def _cast(root: etree._Element, project: Project) -> None:
             el.set("name", p.name)
         if any(p.position):
             el.set("position", _vec(p.position))
+    for ref in project.motions:
+        etree.SubElement(root, "motion", {"name": ref.name, "src": ref.src})
     for anim in sorted(project.registration):
         reg = etree.SubElement(root, "registration", {"animation": anim})
         for joint in sorted(project.registration[anim]):

@@ -124,6 +124,15 @@ def character_tracks(character_id: str) -> list[Track]:
 
 
 @dataclass(frozen=True)
+class MotionRef:
+    """An animation the project imported: its library `name`, stored in the motion file `src`
+    (a path relative to the project file, usually in `NAME.assets/`)."""
+
+    name: str
+    src: str
+
+
+@dataclass(frozen=True)
 class Relation:
     """A constraint: clip `a` stands in `relation` to clip `b` ("a during b")."""
 
@@ -146,6 +155,7 @@ class Project:
     props: list[Prop] = field(default_factory=list)
     tracks: list[Track] = field(default_factory=lambda: [Track(k) for k in SCENE_KINDS])
     relations: list[Relation] = field(default_factory=list)
+    motions: list[MotionRef] = field(default_factory=list)
     registration: dict[str, dict[str, int]] = field(default_factory=dict)
     """Per library animation, joint -> 0/1/2 values that override the library's table."""
     meta: dict[str, str] = field(default_factory=dict)

@@ -102,9 +102,13 @@ def _warning_text(w: TimingProblem) -> str:
 
 
 def summarize(
-    project: Project, schedule: Schedule, extra_warnings: list[str] | None = None
+    project: Project,
+    schedule: Schedule,
+    extra_warnings: list[str] | None = None,
+    conflicts: list[Json] | None = None,
 ) -> Json:
-    """The `studio info --json` object for `project` (SPEC.md)."""
+    """The `studio info --json` object for `project` (SPEC.md); `conflicts` come from the
+    engine's registration table, which this layer cannot see."""
     return {
         "title": project.title,
         "duration": _r(schedule.duration_s),
@@ -121,7 +125,7 @@ def summarize(
             {"a": r.a, "b": r.b, "relation": r.relation.value} for r in project.relations
         ],
         "time_ids": {k: _r(v) for k, v in sorted(schedule.time_ids.items())},
-        "conflicts": [],
+        "conflicts": conflicts or [],
         "warnings": [*(extra_warnings or []), *(_warning_text(w) for w in schedule.warnings)],
     }
 
@@ -151,5 +155,7 @@ def summary_text(info: Json) -> str:
                 lines.append(f"    key {item['time']:>8.3f}  {what} {item['weight']}")
     for r in info["relations"]:
         lines.append(f"  relation: {r['a']} {r['relation']} {r['b']}")
+    for c in info["conflicts"]:
+        lines.append(f"  conflict: {c['a']} and {c['b']} both hold {', '.join(c['joints'])}")
     lines.extend(f"  warning: {w}" for w in info["warnings"])
     return "\n".join(lines)

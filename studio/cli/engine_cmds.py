@@ -1,0 +1,204 @@
+"""`studio pose` and `studio add`: the animation engine from the command line (SPEC.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from studio.core.errors import InputError, UsageError
+from studio.core.ids import slug, unique_id
+from studio.core.time import TimeExpr, format_number
+from studio.edit import AddCharacter, InsertClip, Macro
+from studio.edit.base import Command
+from studio.engine import quaternion as quat
+from studio.engine.evaluate import Evaluator
+from studio.engine.library import builtin_library
+from studio.engine.registration import channel_for, registration_row
+from studio.formats import eml
+from studio.formats.eml_read import LoadResult
+from studio.model.content import AnimationContent
+from studio.model.kinds import TrackKind
+from studio.model.project import Character, Clip, Project, track_id
+from studio.model.schedule import resolve
+
+Json = dict[str, Any]
+
+
+def _round(values: np.ndarray) -> list[float]:
+    return [round(float(v), 6) for v in values]
+
+
+def pose_json(result: LoadResult, t: float) -> Json:
+    """The `studio pose --json` object: every joint of every character at time `t`."""
+    ev = Evaluator(result.project, result.library)
+    characters: Json = {}
+    for cid in ev.plans:
+        pose = ev.pose(cid, t)
+        axis_angle = quat.to_axis_angle(pose.rotations[0])
+        joints: Json = {}
+        for j, name in enumerate(pose.skeleton.names):
+            joints[name] = {"rotation": _round(axis_angle[j])}
+        joints[pose.skeleton.names[0]]["translation"] = _round(pose.root_translation[0])
+        joints["face"] = ev.face(cid, t)
+        characters[cid] = joints
+    return {"time": t, "characters": characters}
+
+
+def cmd_pose(args: argparse.Namespace) -> int:
+    result = eml.read(args.file)
+    info = pose_json(result, float(args.time))
+    if args.json:
+        json.dump(info, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"pose at {info['time']} s")
+    for cid, joints in info["characters"].items():
+        root = joints["HumanoidRoot"]
+        print(f"  {cid}: HumanoidRoot at {root['translation']}")
+        for name, value in joints.items():
+            rot = value.get("rotation") if isinstance(value, dict) else None
+            if rot is not None and abs(rot[3]) > 1e-3:
+                print(f"    {name:<22} {rot[3] * 180 / np.pi:7.1f} deg about {rot[:3]}")
+        face = joints["face"]
+        for group in ("viseme", "expression"):
+            if face[group]:
+                shown = ", ".join(f"{k} {v:.2f}" for k, v in face[group].items())
+                print(f"    {group}: {shown}")
+    return 0
+
+
+def _load_or_new(path: Path) -> tuple[LoadResult | None, Project]:
+    if path.exists():
+        result = eml.read(path)
+        return result, result.project
+    if not path.parent.is_dir():
+        raise UsageError(f"cannot create {path}: the folder {path.parent} does not exist")
+    return None, Project(title=path.stem)
+
+
+def _character_for(project: Project, name: str) -> tuple[str, list[Command]]:
+    for c in project.characters:
+        if name in (c.id, c.name):
+            return c.id, []
+    ident = unique_id(slug(name, "actor"), project.ids())
+    return ident, [AddCharacter(Character(ident, name))]
+
+
+def add_clip_commands(
+    project: Project,
+    result: LoadResult | None,
+    character: str,
+    animation: str,
+    start_s: float | None,
+    loops: int,
+) -> tuple[Macro, str, str]:
+    """The edit that adds `animation` for `character`: (macro, clip id, track id)."""
+    library = result.library if result is not None else builtin_library()
+    motion = library.get(animation)
+    if motion is None:
+        hint = library.closest(animation)
+        also = f" (did you mean {', '.join(hint)}?)" if hint else ""
+        raise UsageError(f"unknown animation '{animation}'{also}; see docs/motions.md")
+    if loops < 1:
+        raise UsageError(f"--loops must be 1 or more, not {loops}")
+    char_id, commands = _character_for(project, character)
+    channel = channel_for(registration_row(motion, project.registration.get(animation)))
+    track = track_id(TrackKind.BODY, char_id, channel)
+    if start_s is None:
+        start_s = _track_end(project, track)
+    clip = Clip(
+        project.new_clip_id(TrackKind.BODY),
+        TimeExpr.at(start_s),
+        AnimationContent(animation),
+        motion.duration_s,
+        loops,
+    )
+    commands.append(InsertClip(track, clip))
+    return Macro(f"Add {animation} for {character}", commands), clip.id, track
+
+
+def _track_end(project: Project, track: str) -> float:
+    """Where a new clip goes when no start is given: after the track's last clip (doc time)."""
+    try:
+        clips = project.track(track).clips
+    except KeyError:
+        return 0.0
+    schedule = resolve(project)
+    ends = [schedule.clip_ranges[c.id].end_s for c in clips if c.id in schedule.clip_ranges]
+    return schedule.to_document_time(max(ends)) if ends else 0.0
+
+
+def cmd_add(args: argparse.Namespace) -> int:
+    path = Path(args.file)
+    result, project = _load_or_new(path)
+    macro, clip_id, track = add_clip_commands(
+        project, result, args.character, args.animation, args.start, args.loops
+    )
+    if not project.characters and not any(isinstance(c, AddCharacter) for c in macro.children):
+        raise InputError.at(str(path), 1, 1, "no character to add the animation to")
+    macro.do(project)
+    try:
+        eml.write(project, path)
+    except OSError as e:
+        raise UsageError(f"cannot write {path}: {e.strerror}") from None
+    clip = project.clip(clip_id)
+    print(
+        f"{path}: added {args.animation} as {clip_id} on {track} at {clip.start}"
+        f" ({format_number(clip.duration_s or 0)} s x {clip.loops})"
+    )
+    return 0
+
+
+def _assets_dir(out: Path) -> Path:
+    return out.with_name(out.stem + ".assets")
+
+
+def cmd_import(args: argparse.Namespace) -> int:
+    """Import every animation in MOTION into the project's library and place each as a clip."""
+    from studio.engine.motion_json import motion_to_json
+    from studio.formats.motion_import import import_motion_file
+    from studio.model.project import MotionRef
+
+    source = Path(args.motion)
+    if not source.is_file():
+        raise InputError.at(str(source), 1, 1, "no such file")
+    out = Path(args.out)
+    base = eml.read(args.into) if args.into else None
+    project = base.project if base is not None else Project(title=out.stem)
+    imported = import_motion_file(source)
+    for w in imported.warnings:
+        print(w.format(), file=sys.stderr)
+    if not imported.motions:
+        raise InputError.at(str(source), 1, 1, "no humanoid animation found in this file")
+    assets = _assets_dir(out)
+    assets.mkdir(parents=True, exist_ok=True)
+    known = set(builtin_library()) | {m.name for m in project.motions}
+    library = base.library if base is not None else builtin_library()
+    placed = []
+    for motion in imported.motions:
+        name = unique_id(motion.name, known)
+        known.add(name)
+        data = json.dumps(motion_to_json(motion), indent=1).encode()
+        from studio.core.atomic import atomic_write_bytes
+
+        atomic_write_bytes(assets / f"{name}.motion.json", data, keep_backup=False)
+        project.motions.append(MotionRef(name, f"{assets.name}/{name}.motion.json"))
+        library = library.with_motions([_renamed(motion, name)])
+        result = LoadResult(project, library=library)
+        macro, clip_id, track = add_clip_commands(project, result, "Actor", name, None, 1)
+        macro.do(project)
+        placed.append(f"{name} as {clip_id} on {track}")
+    eml.write(project, out)
+    print(f"{out}: imported {len(placed)} animation(s) from {source.name}: " + "; ".join(placed))
+    return 0
+
+
+def _renamed(motion: Any, name: str) -> Any:
+    import dataclasses
+
+    return dataclasses.replace(motion, name=name)

@@ -1,0 +1,318 @@
+"""Evaluation: every character's pose at any times, after looping, easing, merging and pace.
+
+The players of the EML paper's deterministic expression are one mechanism here. Every active
+body clip gives each joint it registers a rotation and a weight (its `weight` times a short
+ease at its edges); per joint, clips are folded from the lowest rank to the highest by slerp,
+where rank = (registration value, priority, start). So disjoint joint sets play independently
+(body-group animation), a 2 replaces a 1 (the registration table's merge, Fig. 5), and weights
+below 1 mix layers (weighted combined animation). A one-key motion is a stance (pose animation).
+
+Clip time: a clip plays `loops` passes of `duration_s` seconds each; within a pass the motion
+runs at `speed` times its natural pace from its start, holding its last pose if the pass is
+longer (OTIO's source range and time scalar). Root travel (walk, run) accumulates over cycle
+passes and stays after the clip ends; the root's height returns to rest.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from studio.engine import quaternion as quat
+from studio.engine.face_keys import face_weights
+from studio.engine.humanoid import Skeleton
+from studio.engine.library import MotionLibrary, builtin_library
+from studio.engine.motion import LoopMode, Motion
+from studio.engine.registration import body_clips, registration_row
+from studio.model.content import AnimationContent
+from studio.model.project import Character, Clip, Project
+from studio.model.schedule import Schedule, resolve
+
+Float = NDArray[np.float64]
+BLEND_S = 0.2
+"""Ease-in/out time at clip edges (at most a quarter of the clip), so clips do not pop."""
+
+
+def _smooth1(x: float) -> float:
+    x = 0.0 if x < 0.0 else 1.0 if x > 1.0 else x
+    return x * x * (3.0 - 2.0 * x)
+
+
+def _smoothstep(x: Float) -> Float:
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+@dataclass(frozen=True)
+class ClipPlan:
+    """One body clip, compiled for a skeleton: where it plays and what it drives."""
+
+    clip_id: str
+    motion: Motion
+    start_s: float
+    pass_s: float
+    loops: int
+    speed: float
+    weight: float
+    columns: NDArray[np.int64]  # skeleton joints driven, one per motion column kept
+    motion_columns: NDArray[np.int64]
+    rank: Float  # (J,) rank per skeleton joint; -inf where unused
+    blend_s: float
+    hold_after: bool  # a successor starts at the end: ease out after it, holding the last pose
+
+    @property
+    def end_s(self) -> float:
+        return self.start_s + self.pass_s * self.loops
+
+    def motion_time(self, t: Float) -> tuple[Float, Float]:
+        """(time into the motion, completed passes) at project times `t`."""
+        u = np.clip(t - self.start_s, 0.0, self.pass_s * self.loops)
+        k = np.minimum(np.floor(u / self.pass_s), self.loops - 1) if self.pass_s > 0 else 0 * u
+        within = u - k * self.pass_s
+        return np.minimum(within * self.speed, self.motion.duration_s), k
+
+    def motion_time_at(self, t: float) -> tuple[float, int]:
+        """`motion_time` for one time, in plain floats (the one-frame path)."""
+        u = min(max(t - self.start_s, 0.0), self.pass_s * self.loops)
+        k = min(int(u // self.pass_s), self.loops - 1) if self.pass_s > 0 else 0
+        return min((u - k * self.pass_s) * self.speed, self.motion.duration_s), k
+
+    def influence_at(self, t: float) -> float:
+        ease_in = _smooth1((t - self.start_s) / self.blend_s)
+        if self.hold_after:
+            ease_out = 1.0 - _smooth1((t - self.end_s) / self.blend_s)
+        else:
+            ease_out = _smooth1((self.end_s - t) / self.blend_s)
+        return self.weight * ease_in * ease_out
+
+    def influence(self, t: Float) -> Float:
+        """Weight (F,) of the clip at times `t`: eased in at its start, out at its end."""
+        ease_in = _smoothstep((t - self.start_s) / self.blend_s)
+        if self.hold_after:
+            ease_out = 1.0 - _smoothstep((t - self.end_s) / self.blend_s)
+        else:
+            ease_out = _smoothstep((self.end_s - t) / self.blend_s)
+        return self.weight * ease_in * ease_out
+
+    def root_offset(self, t: Float) -> Float:
+        """Root translation (F, 3) this clip adds: travel since its start, its own bob."""
+        curve = self.motion.translation
+        if curve is None:
+            return np.zeros((len(t), 3))
+        mt, k = self.motion_time(t)
+        _, tr = self.motion.sample(mt)
+        first = self.motion.sample(np.zeros(1))[1][0]
+        offset = tr - first
+        if self.motion.loop is LoopMode.CYCLE:
+            offset = offset + k[:, None] * self.motion.advance_m
+        return np.where((t >= self.start_s)[:, None], offset, 0.0)
+
+
+@dataclass
+class CharacterPlan:
+    character: Character
+    skeleton: Skeleton
+    clips: list[ClipPlan]
+    heading: Float = field(default_factory=lambda: quat.identity())
+    layouts: dict[tuple[str, ...], Layout] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class PoseFrames:
+    """A character's pose at F times: local joint rotations (F, J, 4), root translation (F, 3)
+    in world metres (character placement included), and the root's world rotation (F, 4)."""
+
+    skeleton: Skeleton
+    rotations: Float
+    root_translation: Float
+
+
+def _successor(plan_end: float, joints: set[str], others: Iterable[tuple[float, set[str]]]) -> bool:
+    return any(abs(start - plan_end) <= BLEND_S and joints & js for start, js in others)
+
+
+def _compile(
+    project: Project, library: MotionLibrary, schedule: Schedule, character: Character
+) -> CharacterPlan:
+    skeleton = Skeleton.standard(character.loa, character.scale)
+    raw: list[tuple[Clip, Motion, dict[str, int]]] = []
+    for clip in body_clips(project, character.id):
+        assert isinstance(clip.content, AnimationContent)
+        motion = library.get(clip.content.animation)
+        span = schedule.clip_ranges.get(clip.id)
+        if motion is None or span is None or clip.duration_s is None:
+            continue
+        raw.append((clip, motion, registration_row(motion, project.registration.get(motion.name))))
+    raw.sort(key=lambda r: schedule.clip_ranges[r[0].id].start_s)
+    starts = [(schedule.clip_ranges[c.id].start_s, set(row)) for c, _, row in raw]
+    plans = []
+    for order, (clip, motion, row) in enumerate(raw):
+        assert isinstance(clip.content, AnimationContent) and clip.duration_s is not None
+        span = schedule.clip_ranges[clip.id]
+        kept = [(skeleton.index(j), m) for m, j in enumerate(motion.joints) if skeleton.has(j)]
+        rank = np.full(len(skeleton), -np.inf)
+        for j, value in row.items():
+            if skeleton.has(j):
+                rank[skeleton.index(j)] = value * 1e9 + clip.content.priority * 1e4 + order
+        others = starts[:order] + starts[order + 1 :]
+        plans.append(
+            ClipPlan(
+                clip.id,
+                motion,
+                span.start_s,
+                clip.duration_s,
+                clip.loops,
+                clip.content.speed,
+                clip.content.weight,
+                np.array([k[0] for k in kept], np.int64),
+                np.array([k[1] for k in kept], np.int64),
+                rank,
+                max(1e-3, min(BLEND_S, 0.25 * span.duration_s)),
+                _successor(span.end_s, set(row), others),
+            )
+        )
+    heading = quat.from_axis_angle((0.0, 1.0, 0.0), np.radians(character.heading_deg))
+    return CharacterPlan(character, skeleton, plans, heading)
+
+
+class Evaluator:
+    """Compiled evaluation of one project state; rebuild it after the project changes."""
+
+    def __init__(
+        self,
+        project: Project,
+        library: MotionLibrary | None = None,
+        schedule: Schedule | None = None,
+    ) -> None:
+        self.project = project
+        self.library = library if library is not None else builtin_library()
+        self.schedule = schedule if schedule is not None else resolve(project)
+        self.plans = {
+            c.id: _compile(project, self.library, self.schedule, c) for c in project.characters
+        }
+
+    def pose(self, character_id: str, times: Float | float) -> PoseFrames:
+        """The character's pose at each of `times` (seconds, project time)."""
+        plan = self.plans[character_id]
+        if isinstance(times, int | float):
+            return self._pose_at(plan, float(times))
+        t = np.atleast_1d(np.asarray(times, np.float64))
+        joints = len(plan.skeleton)
+        rotations = quat.identity((len(t), joints))
+        active = [
+            p for p in plan.clips if p.start_s <= t.max() + 1e-9 and p.end_s + p.blend_s >= t.min()
+        ]
+        if active:
+            rotations = _fold(active, t, joints)
+        travel = np.zeros((len(t), 3))
+        for p in plan.clips:
+            offset = p.root_offset(t)
+            travel[:, [0, 2]] += offset[:, [0, 2]]
+            travel[:, 1] += offset[:, 1] * p.influence(t)
+        rotations[:, 0] = quat.multiply(plan.heading, rotations[:, 0])
+        world = np.asarray(plan.character.position, np.float64) + quat.rotate(plan.heading, travel)
+        return PoseFrames(plan.skeleton, rotations, world)
+
+    def _pose_at(self, plan: CharacterPlan, t: float) -> PoseFrames:
+        """One frame, with plain-float time arithmetic: a few numpy calls per clip."""
+        active = tuple(p for p in plan.clips if p.start_s <= t <= p.end_s + p.blend_s)
+        joints = len(plan.skeleton)
+        rotations = quat.identity((1, joints))
+        if active:
+            used, cols, order, unused = _layout(plan, active)
+            q = np.zeros((len(active), len(used), 4))
+            q[..., 3] = 1.0
+            w = np.zeros((len(active), len(used)))
+            for c, p in enumerate(active):
+                mt, _ = p.motion_time_at(t)
+                rot, _ = p.motion.table.sample_at(mt)
+                q[c, cols[c]] = rot[p.motion_columns]
+                w[c, cols[c]] = p.influence_at(t)
+            idx = np.arange(len(used))
+            result = quat.identity((len(used),))
+            for k in range(len(active)):
+                wk = np.where(unused[k], 0.0, w[order[k], idx])
+                result = _nlerp(result, q[order[k], idx], wk)
+            result *= np.where(result[..., 3:] < 0, -1.0, 1.0)
+            rotations[0, used] = result
+        travel = np.zeros(3)
+        for p in plan.clips:
+            if p.motion.translation is not None and t >= p.start_s:
+                offset = p.root_offset(np.array([t]))[0]
+                travel[[0, 2]] += offset[[0, 2]]
+                travel[1] += offset[1] * p.influence_at(t)
+        rotations[0, 0] = quat.multiply(plan.heading, rotations[0, 0])
+        world = np.asarray(plan.character.position, np.float64) + quat.rotate(plan.heading, travel)
+        return PoseFrames(plan.skeleton, rotations, world[None, :])
+
+    def face(self, character_id: str, t: float) -> dict[str, dict[str, float]]:
+        return face_weights(self.project, self.schedule, character_id, t)
+
+
+Layout = tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.int64], NDArray[np.bool_]]
+
+
+def _layout(plan: CharacterPlan, active: tuple[ClipPlan, ...]) -> Layout:
+    """For a set of simultaneous clips: the joints they drive, each clip's columns among them,
+    and per joint the order to fold the clips in (cached: the set changes only at clip edges)."""
+    key = tuple(p.clip_id for p in active)
+    found = plan.layouts.get(key)
+    if found is None:
+        used = np.unique(np.concatenate([p.columns for p in active]))
+        cols = [np.searchsorted(used, p.columns) for p in active]
+        ranks = np.stack([p.rank[used] for p in active])
+        order = np.argsort(ranks, axis=0, kind="stable")
+        unused = np.take_along_axis(ranks, order, axis=0) == -np.inf
+        found = (used, cols, order, unused)
+        plan.layouts[key] = found
+    return found
+
+
+def _nlerp(a: Float, b: Float, w: Float) -> Float:
+    """Normalised lerp from `a` towards `b` by `w` (exact at 0 and 1; blends are short)."""
+    dot = np.einsum("...i,...i->...", a, b)
+    b = np.where((dot < 0)[..., None], -b, b)
+    out = a + (b - a) * w[..., None]
+    norm: Float = np.sqrt(np.einsum("...i,...i->...", out, out))[..., None]
+    return out / norm
+
+
+def _fold(active: list[ClipPlan], t: Float, joints: int) -> Float:
+    """Blend the clips' rotations per joint from the lowest rank to the highest."""
+    used = np.unique(np.concatenate([p.columns for p in active]))
+    count, frames, n = len(active), len(t), len(used)
+    # Joint-major layout (C, N, F, 4): the per-joint gathers below read contiguous blocks.
+    q = np.zeros((count, n, frames, 4))
+    q[..., 3] = 1.0
+    w = np.zeros((count, n, frames))
+    ranks = np.full((count, n), -np.inf)
+    for c, p in enumerate(active):
+        cols = np.searchsorted(used, p.columns)
+        mt, _ = p.motion_time(t)
+        sampled, _ = p.motion.sample(mt)
+        q[c, cols] = sampled[:, p.motion_columns].transpose(1, 0, 2)
+        w[c, cols] = p.influence(t)
+        ranks[c] = p.rank[used]
+    order = np.argsort(ranks, axis=0, kind="stable")  # (C, N): per joint, lowest rank first
+    unused = np.take_along_axis(ranks, order, axis=0) == -np.inf
+    idx = np.arange(n)
+    result = quat.identity((n, frames))
+    for k in range(count):
+        wk = np.where(unused[k][:, None], 0.0, w[order[k], idx])
+        result = _nlerp(result, q[order[k], idx], wk)
+    # One sign per rotation (w >= 0), so equal poses compare equal.
+    result *= np.where(result[..., 3:] < 0, -1.0, 1.0)
+    out = quat.identity((frames, joints))
+    out[:, used] = result.transpose(1, 0, 2)
+    return out
+
+
+def evaluate(
+    project: Project, t: float, library: MotionLibrary | None = None
+) -> dict[str, PoseFrames]:
+    """Every character's pose at time `t` (one frame each)."""
+    ev = Evaluator(project, library)
+    return {cid: ev.pose(cid, t) for cid in ev.plans}
