@@ -161,7 +161,7 @@ def projects(draw: st.DrawFn) -> Project:
             n += 1
             start = draw(time_expr(time_ids))
             tid = draw(st.sampled_from([None, f"t{n}"]))
-            clip = _clip(draw, track.kind, f"k{n}", start, tid, time_ids)
+            clip = _clip(draw, track.kind, f"k{n}", start, tid, time_ids, bool(p.props))
             if clip is None:
                 continue
             if track.kind.holds_keys:
@@ -199,6 +199,7 @@ def _clip(
     start: TimeExpr,
     tid: str | None,
     time_ids: list[str],
+    has_props: bool = False,
 ) -> Clip | None:
     loops = draw(st.integers(1, 4))
     if kind is TrackKind.BODY:
@@ -207,6 +208,7 @@ def _clip(
             draw(st.floats(0.1, 4.0)),
             draw(unit),
             draw(st.integers(-5, 5)),
+            draw(st.sampled_from([None, "prop0"])) if has_props else None,
         )
         return Clip(cid, start, content, draw(positive), loops, tid)
     if kind is TrackKind.SPEECH:

@@ -102,7 +102,9 @@ class ClipReader:
     # -- body, speech ----------------------------------------------------------------------
     def _animation(self, el: etree._Element) -> Clip | None:
         self.v.check_attributes(
-            el, ("name", "time", "duration"), (*_CLIP_ATTRS, "loops", "speed", "weight", "priority")
+            el,
+            ("name", "time", "duration"),
+            (*_CLIP_ATTRS, "loops", "speed", "weight", "priority", "prop"),
         )
         name = el.get("name", "")
         if el.get("name") is not None and not name.strip():
@@ -113,7 +115,10 @@ class ClipReader:
         duration = self._required_duration(el)
         content = None
         if speed is not None and weight is not None and priority is not None and name.strip():
-            content = AnimationContent(name, speed, weight, priority)
+            prop = el.get("prop")
+            if prop is not None and prop not in {p.id for p in self.project.props}:
+                self.v.error(el, f"unknown prop '{prop}'", "prop")
+            content = AnimationContent(name, speed, weight, priority, prop)
         if duration is None:
             return None
         return self._clip(el, content, duration)

@@ -130,6 +130,7 @@ def _clip(track_el: etree._Element, kind: TrackKind, clip: Clip) -> None:
         _set(el, "speed", _num(c.speed, 1.0))
         _set(el, "weight", _num(c.weight, 1.0))
         _set(el, "priority", None if c.priority == 0 else str(c.priority))
+        _set(el, "prop", c.prop)
     elif isinstance(c, SpeechContent):
         write_markup(el, c.markup)
     elif isinstance(c, GestureContent):

@@ -26,6 +26,8 @@ class AnimationContent:
     speed: float = 1.0
     weight: float = 1.0
     priority: int = 0
+    prop: str | None = None
+    """The prop the action handles (pick up the cup), if any."""
 
     @property
     def name(self) -> str:
