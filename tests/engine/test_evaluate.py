@@ -168,3 +168,36 @@ def test_one_frame_path_equals_the_vectorised_path() -> None:
         one = ev.pose("john", float(t))
         np.testing.assert_allclose(one.rotations[0], many.rotations[i], atol=1e-6)
         np.testing.assert_allclose(one.root_translation[0], many.root_translation[i], atol=1e-9)
+
+
+def test_two_stances_blend_by_the_second_clips_weight() -> None:
+    """Pose animation: a one-key motion is a stance; a second stance at weight p blends them."""
+    lean = motion_from_json(
+        {
+            "format": "studio-motion",
+            "name": "lean",
+            "duration_s": 1.0,
+            "registration": {"vl5": 2},
+            "rotations": {"vl5": {"times": [0.0], "euler_deg": [[20, 0, 0]]}},
+        },
+        "lean",
+    )
+    bend = motion_from_json(
+        {
+            "format": "studio-motion",
+            "name": "bend",
+            "duration_s": 1.0,
+            "registration": {"vl5": 2},
+            "rotations": {"vl5": {"times": [0.0], "euler_deg": [[60, 0, 0]]}},
+        },
+        "bend",
+    )
+    lib = MotionLibrary([lean, bend])
+    p = Project()
+    p.insert_character(0, Character("john", "John"), character_tracks("john"))
+    track = p.track("john/upper_body")
+    track.clips.append(Clip("a", TimeExpr.at(0), AnimationContent("lean"), 4.0))
+    track.clips.append(Clip("b", TimeExpr.at(0), AnimationContent("bend", weight=0.5), 4.0))
+    pose = Evaluator(p, lib).pose("john", 2.0)
+    angle = quat.to_axis_angle(pose.rotations[0, pose.skeleton.index("vl5")])[3]
+    assert np.degrees(angle) == pytest.approx(40.0, abs=0.5)
