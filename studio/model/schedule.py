@@ -10,6 +10,7 @@ with `t1` at 0 has `origin_s = -0.1`, and every reported time is document time m
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from studio.core.time import TimeExpr, TimeRange
@@ -17,6 +18,7 @@ from studio.model.allen import relation_between
 from studio.model.content import SpeechContent
 from studio.model.markup import MarkerEvent, SpeechLayout, SpeechWord, layout
 from studio.model.project import Clip, Project
+from studio.model.speech_timing import SpeechTiming
 
 Subject = tuple[str, ...]
 """What a problem is about: ("clip", id), ("key", track id, index) or ("marker", name)."""
@@ -65,10 +67,36 @@ class SpeechTimes:
     layout: SpeechLayout
     word_offsets: list[tuple[float, float]]
     estimated: bool = True
+    words: list[str] = field(default_factory=list)
+    mark_offsets: dict[str, float] = field(default_factory=dict)
+    length_s: float | None = None
+
+    @staticmethod
+    def of(lay: SpeechLayout, timing: SpeechTiming | None) -> SpeechTimes:
+        """Synthesised times where there are some, else the estimate from the text."""
+        if timing is None:
+            return SpeechTimes(
+                lay, estimate_word_times(lay.words), True, [w.text for w in lay.words]
+            )
+        return SpeechTimes(
+            lay,
+            [(w.start_s, w.end_s) for w in timing.words],
+            timing.estimated,
+            [w.text for w in timing.words],
+            dict(timing.marks),
+            timing.duration_s,
+        )
 
     @property
     def duration_s(self) -> float:
+        if self.length_s is not None:
+            return self.length_s
         return self.word_offsets[-1][1] if self.word_offsets else 0.0
+
+    def marker_time(self, name: str, word: int, event: MarkerEvent) -> float:
+        if name in self.mark_offsets:
+            return self.mark_offsets[name]
+        return self.marker_offset(word, event)
 
     def marker_offset(self, word: int, event: MarkerEvent) -> float:
         if not self.word_offsets or word < 0:
@@ -105,7 +133,7 @@ class Schedule:
 class _Resolver:
     """Resolves time ids on demand, in document time, finding unknown ids and cycles."""
 
-    def __init__(self, project: Project) -> None:
+    def __init__(self, project: Project, timings: Mapping[str, SpeechTiming]) -> None:
         self.clips: dict[str, Clip] = {c.id: c for _, c in project.clips()}
         self.speech: dict[str, SpeechTimes] = {}
         self.defs: dict[str, tuple[str, str, int, MarkerEvent]] = {}
@@ -115,7 +143,7 @@ class _Resolver:
                 self.defs[clip.time_id] = ("clip", clip.id, 0, MarkerEvent.ON_START)
             if isinstance(clip.content, SpeechContent):
                 lay = layout(clip.content.markup)
-                self.speech[clip.id] = SpeechTimes(lay, estimate_word_times(lay.words))
+                self.speech[clip.id] = SpeechTimes.of(lay, timings.get(clip.id))
                 for m in lay.markers:
                     self.defs[m.name] = ("marker", clip.id, m.word, m.event)
         self.values: dict[str, float | None] = {}
@@ -149,7 +177,7 @@ class _Resolver:
         if start is not None:
             value = start
             if what == "marker":
-                value += self.speech[clip_id].marker_offset(word, event)
+                value += self.speech[clip_id].marker_time(name, word, event)
         self.values[name] = value
         return value
 
@@ -174,9 +202,11 @@ def clip_pass_s(clip: Clip, speech: SpeechTimes | None) -> float:
     return speech.duration_s if speech is not None else 0.0
 
 
-def resolve(project: Project) -> Schedule:
-    """Every clip's range, key's time and time id's value, in project time."""
-    r = _Resolver(project)
+def resolve(project: Project, timings: Mapping[str, SpeechTiming] | None = None) -> Schedule:
+    """Every clip's range, key's time and time id's value, in project time.
+
+    `timings` are synthesised speech timings by clip id; speech without one is estimated."""
+    r = _Resolver(project, timings or {})
     doc_ranges: dict[str, TimeRange] = {}
     for _, clip in project.clips():
         start = r.clip_start(clip.id)
@@ -209,11 +239,11 @@ def _speech_report(project: Project, r: _Resolver, s: Schedule) -> None:
         if span is None:
             continue
         s.words[clip_id] = [
-            WordTime(w.text, span.start_s + a, span.start_s + b)
-            for w, (a, b) in zip(times.layout.words, times.word_offsets, strict=True)
+            WordTime(text, span.start_s + a, span.start_s + b)
+            for text, (a, b) in zip(times.words, times.word_offsets, strict=True)
         ]
         s.marks[clip_id] = {
-            m.name: span.start_s + times.marker_offset(m.word, m.event)
+            m.name: span.start_s + times.marker_time(m.name, m.word, m.event)
             for m in times.layout.markers
         }
         if times.estimated and times.layout.words:
