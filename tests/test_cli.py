@@ -168,3 +168,35 @@ def test_pose_of_the_paper_example_reports_joy_on_the_face() -> None:
 def test_import_of_a_missing_file_exits_2(tmp_path: Path) -> None:
     run = studio("import", str(tmp_path / "none.bvh"), "-o", str(tmp_path / "o.eml"))
     assert run.returncode == 2 and "no such file" in run.stderr
+
+
+def test_add_creates_the_file_puts_clips_on_their_channels_and_reports_conflicts(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "john.eml"
+    run = studio("add", str(out), "--character", "John", "--animation", "walk", "--loops", "4")
+    assert run.returncode == 0, run.stderr
+    run = studio("add", str(out), "--character", "John", "--animation", "wave", "--start", "1")
+    assert run.returncode == 0, run.stderr
+    info = json.loads(studio("info", "--json", str(out)).stdout)
+    tracks = {t["id"]: t for t in info["tracks"]}
+    (walk,) = tracks["john/lower_body"]["clips"]
+    (wave,) = tracks["john/right_arm"]["clips"]
+    assert (walk["name"], walk["loops"], walk["start"]) == ("walk", 4, 0.0)
+    assert (wave["name"], wave["start"]) == ("wave", 1.0)
+    assert info["characters"] == [{"id": "john", "name": "John", "loa": 2, "scale": 1.0}]
+    assert info["conflicts"] == []  # walk holds the right arm at 1: wave takes it over
+    run = studio("add", str(out), "--character", "John", "--animation", "point", "--start", "1.2")
+    assert run.returncode == 0, run.stderr
+    info = json.loads(studio("info", "--json", str(out)).stdout)
+    (conflict,) = info["conflicts"]
+    assert {conflict["a"], conflict["b"]} == {wave["id"], "c3"}
+    assert "r_elbow" in conflict["joints"]
+    assert (tmp_path / "john.eml~").exists()  # the previous version is kept
+
+
+def test_add_an_unknown_animation_suggests_known_ones(tmp_path: Path) -> None:
+    run = studio("add", str(tmp_path / "x.eml"), "--character", "John", "--animation", "wlak")
+    assert run.returncode == 2
+    assert "unknown animation 'wlak'" in run.stderr and "walk" in run.stderr
+    assert not (tmp_path / "x.eml").exists()
