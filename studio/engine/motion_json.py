@@ -1,5 +1,5 @@
 """The motion file format (`*.motion.json`): one library animation as JSON, documented in
-docs/motion-format.md. `motion_from_json` checks every value and names what is wrong.
+docs/motions.md. `motion_from_json` checks every value and names what is wrong.
 
     {"format": "studio-motion", "version": 1, "name": "wave", "category": "gesture",
      "description": "...", "duration_s": 1.5, "loop": "repeat", "bounded": true,
