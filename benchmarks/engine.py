@@ -30,8 +30,20 @@ from studio.model.kinds import BodyChannel
 from studio.model.project import Character, Clip, Project, character_tracks
 
 GROUPS = {
-    "legs": (BodyChannel.LOWER_BODY, ["l_hip", "l_knee", "l_ankle", "r_hip", "r_knee", "r_ankle",
-                                      "sacroiliac", "l_midtarsal", "r_midtarsal"]),
+    "legs": (
+        BodyChannel.LOWER_BODY,
+        [
+            "l_hip",
+            "l_knee",
+            "l_ankle",
+            "r_hip",
+            "r_knee",
+            "r_ankle",
+            "sacroiliac",
+            "l_midtarsal",
+            "r_midtarsal",
+        ],
+    ),
     "arm": (BodyChannel.RIGHT_ARM, ["r_shoulder", "r_elbow", "r_wrist", "r_index1", "r_index2"]),
     "head": (BodyChannel.HEAD, ["skullbase", "vc4", "vc2"]),
     "torso": (BodyChannel.UPPER_BODY, ["vl5", "vl3", "vt10", "vt6", "l_shoulder", "l_elbow"]),
@@ -46,8 +58,14 @@ def _motion(name: str, joints: list[str], keys: int = 9) -> Motion:
         for j in joints
     }
     return motion_from_json(
-        {"format": "studio-motion", "name": name, "duration_s": 1.2, "loop": "repeat",
-         "registration": dict.fromkeys(joints, 2), "rotations": rotations},
+        {
+            "format": "studio-motion",
+            "name": name,
+            "duration_s": 1.2,
+            "loop": "repeat",
+            "registration": dict.fromkeys(joints, 2),
+            "rotations": rotations,
+        },
         name,
     )
 
@@ -101,7 +119,13 @@ def _baseline_frame(ev: Evaluator, t: float) -> dict[str, list[list[float]]]:
             for m, j in zip(p.motion_columns, p.columns, strict=True):
                 curve = list(p.motion.rotations.values())[int(m)]
                 times = curve.times_s.tolist()
-                k = max(0, min(len(times) - 2, next((i for i, x in enumerate(times) if x > mt), len(times)) - 1))
+                k = max(
+                    0,
+                    min(
+                        len(times) - 2,
+                        next((i for i, x in enumerate(times) if x > mt), len(times)) - 1,
+                    ),
+                )
                 u = (mt - times[k]) / (times[k + 1] - times[k])
                 q = _slerp_py(curve.rotations[k].tolist(), curve.rotations[k + 1].tolist(), u)
                 joints[int(j)] = _slerp_py(joints[int(j)], q, w)
