@@ -15,7 +15,7 @@ passes and stays after the clip ends; the root's height returns to rest.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,7 +26,7 @@ from studio.engine.face_keys import face_weights
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.motion import LoopMode, Motion
-from studio.engine.registration import body_clips, registration_row
+from studio.engine.registration import registration_row
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project
 from studio.model.schedule import Schedule, resolve
@@ -134,29 +134,67 @@ def _successor(plan_end: float, joints: set[str], others: Iterable[tuple[float, 
     return any(abs(start - plan_end) <= BLEND_S and joints & js for start, js in others)
 
 
+ProceduralMotion = Callable[[Clip, Character], "Motion | None"]
+"""Makes the Motion of a clip that is not a library animation (a gesture key), or None."""
+
+
+@dataclass(frozen=True)
+class _Playing:
+    """A clip's playback parameters, whatever made its motion."""
+
+    speed: float = 1.0
+    weight: float = 1.0
+    priority: int = 0
+
+
+def _motions(
+    project: Project,
+    library: MotionLibrary,
+    character: Character,
+    procedural: ProceduralMotion | None,
+) -> list[tuple[Clip, Motion, dict[str, int], _Playing]]:
+    """The clips of a character that move its body, with their motions and registration rows."""
+    found = []
+    for track in project.tracks_of(character.id):
+        for clip in track.clips:
+            content = clip.content
+            if isinstance(content, AnimationContent):
+                motion = library.get(content.animation)
+                playing = _Playing(content.speed, content.weight, content.priority)
+                overrides = project.registration.get(content.animation)
+            elif procedural is not None:
+                motion, playing, overrides = procedural(clip, character), _Playing(), None
+            else:
+                continue
+            if motion is not None:
+                found.append((clip, motion, registration_row(motion, overrides), playing))
+    return found
+
+
 def _compile(
-    project: Project, library: MotionLibrary, schedule: Schedule, character: Character
+    project: Project,
+    library: MotionLibrary,
+    schedule: Schedule,
+    character: Character,
+    procedural: ProceduralMotion | None = None,
 ) -> CharacterPlan:
     skeleton = Skeleton.standard(character.loa, character.scale)
-    raw: list[tuple[Clip, Motion, dict[str, int]]] = []
-    for clip in body_clips(project, character.id):
-        assert isinstance(clip.content, AnimationContent)
-        motion = library.get(clip.content.animation)
-        span = schedule.clip_ranges.get(clip.id)
-        if motion is None or span is None or clip.duration_s is None:
-            continue
-        raw.append((clip, motion, registration_row(motion, project.registration.get(motion.name))))
+    raw = [
+        r
+        for r in _motions(project, library, character, procedural)
+        if r[0].id in schedule.clip_ranges and r[0].duration_s is not None
+    ]
     raw.sort(key=lambda r: schedule.clip_ranges[r[0].id].start_s)
-    starts = [(schedule.clip_ranges[c.id].start_s, set(row)) for c, _, row in raw]
+    starts = [(schedule.clip_ranges[c.id].start_s, set(row)) for c, _, row, _ in raw]
     plans = []
-    for order, (clip, motion, row) in enumerate(raw):
-        assert isinstance(clip.content, AnimationContent) and clip.duration_s is not None
+    for order, (clip, motion, row, playing) in enumerate(raw):
+        assert clip.duration_s is not None
         span = schedule.clip_ranges[clip.id]
         kept = [(skeleton.index(j), m) for m, j in enumerate(motion.joints) if skeleton.has(j)]
         rank = np.full(len(skeleton), -np.inf)
         for j, value in row.items():
             if skeleton.has(j):
-                rank[skeleton.index(j)] = value * 1e9 + clip.content.priority * 1e4 + order
+                rank[skeleton.index(j)] = value * 1e9 + playing.priority * 1e4 + order
         others = starts[:order] + starts[order + 1 :]
         plans.append(
             ClipPlan(
@@ -165,8 +203,8 @@ def _compile(
                 span.start_s,
                 clip.duration_s,
                 clip.loops,
-                clip.content.speed,
-                clip.content.weight,
+                playing.speed,
+                playing.weight,
                 np.array([k[0] for k in kept], np.int64),
                 np.array([k[1] for k in kept], np.int64),
                 rank,
@@ -186,12 +224,16 @@ class Evaluator:
         project: Project,
         library: MotionLibrary | None = None,
         schedule: Schedule | None = None,
+        procedural: ProceduralMotion | None = None,
     ) -> None:
+        """`procedural` makes motions for clips that are not library animations: the layer
+        above (studio.gesture) passes its gesture-key player here."""
         self.project = project
         self.library = library if library is not None else builtin_library()
         self.schedule = schedule if schedule is not None else resolve(project)
         self.plans = {
-            c.id: _compile(project, self.library, self.schedule, c) for c in project.characters
+            c.id: _compile(project, self.library, self.schedule, c, procedural)
+            for c in project.characters
         }
 
     def pose(self, character_id: str, times: Float | float) -> PoseFrames:
