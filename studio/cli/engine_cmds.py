@@ -21,6 +21,7 @@ from studio.engine.library import builtin_library
 from studio.engine.registration import channel_for, registration_row
 from studio.formats import eml
 from studio.formats.eml_read import LoadResult
+from studio.gesture.player import GesturePlayer
 from studio.model.content import AnimationContent
 from studio.model.kinds import TrackKind
 from studio.model.project import Character, Clip, Project, track_id
@@ -33,9 +34,16 @@ def _round(values: np.ndarray) -> list[float]:
     return [round(float(v), 6) for v in values]
 
 
+def evaluator_for(result: LoadResult) -> Evaluator:
+    """The evaluator of a loaded project, gesture keys included."""
+    schedule = resolve(result.project)
+    player = GesturePlayer(result.project, schedule)
+    return Evaluator(result.project, result.library, schedule, procedural=player)
+
+
 def pose_json(result: LoadResult, t: float) -> Json:
     """The `studio pose --json` object: every joint of every character at time `t`."""
-    ev = Evaluator(result.project, result.library)
+    ev = evaluator_for(result)
     characters: Json = {}
     for cid in ev.plans:
         pose = ev.pose(cid, t)

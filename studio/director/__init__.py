@@ -1,1 +1,17 @@
 """The environment director: points of interest, emotions, camera, lights, music."""
+
+from studio.director.director import DirectorPlan, Shot, direct, plan
+from studio.director.emotion import Emotion, EmotionKey, EmotionTimeline
+from studio.director.rules import DirectorRules, rules_for
+
+__all__ = [
+    "DirectorPlan",
+    "DirectorRules",
+    "Emotion",
+    "EmotionKey",
+    "EmotionTimeline",
+    "Shot",
+    "direct",
+    "plan",
+    "rules_for",
+]

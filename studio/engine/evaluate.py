@@ -34,6 +34,9 @@ from studio.model.schedule import Schedule, resolve
 Float = NDArray[np.float64]
 BLEND_S = 0.2
 """Ease-in/out time at clip edges (at most a quarter of the clip), so clips do not pop."""
+HOLD_GAP_S = 1.0
+"""A clip followed within this gap by another on shared joints holds its last pose until the
+next one starts, and cross-fades into it (gesture keys in a phrase, walk then run)."""
 
 
 def _smooth1(x: float) -> float:
@@ -61,11 +64,16 @@ class ClipPlan:
     motion_columns: NDArray[np.int64]
     rank: Float  # (J,) rank per skeleton joint; -inf where unused
     blend_s: float
-    hold_after: bool  # a successor starts at the end: ease out after it, holding the last pose
+    hold_s: float | None  # a successor starts this long after the end: hold, then cross-fade
 
     @property
     def end_s(self) -> float:
         return self.start_s + self.pass_s * self.loops
+
+    @property
+    def active_until_s(self) -> float:
+        """When the clip's influence is gone: after its end, its hold and its ease-out."""
+        return self.end_s + (self.hold_s or 0.0) + self.blend_s
 
     def motion_time(self, t: Float) -> tuple[Float, Float]:
         """(time into the motion, completed passes) at project times `t`."""
@@ -82,8 +90,8 @@ class ClipPlan:
 
     def influence_at(self, t: float) -> float:
         ease_in = _smooth1((t - self.start_s) / self.blend_s)
-        if self.hold_after:
-            ease_out = 1.0 - _smooth1((t - self.end_s) / self.blend_s)
+        if self.hold_s is not None:
+            ease_out = 1.0 - _smooth1((t - self.end_s - self.hold_s) / self.blend_s)
         else:
             ease_out = _smooth1((self.end_s - t) / self.blend_s)
         return self.weight * ease_in * ease_out
@@ -91,8 +99,8 @@ class ClipPlan:
     def influence(self, t: Float) -> Float:
         """Weight (F,) of the clip at times `t`: eased in at its start, out at its end."""
         ease_in = _smoothstep((t - self.start_s) / self.blend_s)
-        if self.hold_after:
-            ease_out = 1.0 - _smoothstep((t - self.end_s) / self.blend_s)
+        if self.hold_s is not None:
+            ease_out = 1.0 - _smoothstep((t - self.end_s - self.hold_s) / self.blend_s)
         else:
             ease_out = _smoothstep((self.end_s - t) / self.blend_s)
         return self.weight * ease_in * ease_out
@@ -130,8 +138,16 @@ class PoseFrames:
     root_translation: Float
 
 
-def _successor(plan_end: float, joints: set[str], others: Iterable[tuple[float, set[str]]]) -> bool:
-    return any(abs(start - plan_end) <= BLEND_S and joints & js for start, js in others)
+def _successor(
+    plan_end: float, joints: set[str], others: Iterable[tuple[float, set[str]]]
+) -> float | None:
+    """How long after `plan_end` the next clip on shared joints starts (None: no such clip)."""
+    gaps = [
+        max(0.0, start - plan_end)
+        for start, js in others
+        if -BLEND_S <= start - plan_end <= HOLD_GAP_S and joints & js
+    ]
+    return min(gaps) if gaps else None
 
 
 ProceduralMotion = Callable[[Clip, Character], "Motion | None"]
@@ -245,7 +261,7 @@ class Evaluator:
         joints = len(plan.skeleton)
         rotations = quat.identity((len(t), joints))
         active = [
-            p for p in plan.clips if p.start_s <= t.max() + 1e-9 and p.end_s + p.blend_s >= t.min()
+            p for p in plan.clips if p.start_s <= t.max() + 1e-9 and p.active_until_s >= t.min()
         ]
         if active:
             rotations = _fold(active, t, joints)
@@ -260,7 +276,7 @@ class Evaluator:
 
     def _pose_at(self, plan: CharacterPlan, t: float) -> PoseFrames:
         """One frame, with plain-float time arithmetic: a few numpy calls per clip."""
-        active = tuple(p for p in plan.clips if p.start_s <= t <= p.end_s + p.blend_s)
+        active = tuple(p for p in plan.clips if p.start_s <= t <= p.active_until_s)
         joints = len(plan.skeleton)
         rotations = quat.identity((1, joints))
         if active:

@@ -1,0 +1,203 @@
+"""Points of interest: what competes for the audience's attention (characters, dialogues, the
+scenery), each with a priority and an emotional state over time.
+
+Priorities (weights from the rules table's `priority` section, docs/director.md):
+- scenery: `scenery`, constant: the lowest base, it wins only when nobody else is there;
+- character: `character` + `speaking` while one of its speech clips plays + `emotion` × the
+  intensity of its strongest emotion;
+- dialogue: while active (from its first line's start to its last line's end), the highest of
+  its participants' priorities + `dialogue_bonus`, so it stays above them; 0 outside.
+
+A dialogue is a stretch of speech between characters: speech clips that follow one another
+within `timing.dialogue_gap_s` (2 s) form a stretch, and a stretch with two or more speakers is
+a dialogue. A dialogue's or the scenery's emotional state (intensities and mood) is the average
+of its participants'.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+from numpy.typing import NDArray
+
+from studio.director.emotion import EMOTIONS, EmotionTimeline, mood, valence
+from studio.director.rules import DirectorRules
+from studio.model.content import SpeechContent
+from studio.model.project import Project
+from studio.model.schedule import Schedule
+
+Float = NDArray[np.float64]
+Index = NDArray[np.intp]
+
+SCENERY_ID = "scenery"
+
+
+class POIKind(StrEnum):
+    CHARACTER = "character"
+    DIALOGUE = "dialogue"
+    SCENERY = "scenery"
+
+
+@dataclass(frozen=True)
+class SpeechTurn:
+    """One speech clip: who speaks, from when to when (project seconds)."""
+
+    clip_id: str
+    character_id: str
+    start_s: float
+    end_s: float
+
+
+@dataclass(frozen=True)
+class PointOfInterest:
+    id: str
+    kind: POIKind
+    participants: tuple[str, ...]
+    """Character ids: the character itself, the dialogue's speakers, or the whole cast."""
+    turns: tuple[SpeechTurn, ...] = ()
+    """A dialogue's lines, in order."""
+
+    @property
+    def active(self) -> tuple[float, float] | None:
+        """A dialogue's span (first line's start, last line's end); None for the others."""
+        if not self.turns:
+            return None
+        return self.turns[0].start_s, max(t.end_s for t in self.turns)
+
+
+def speech_turns(project: Project, schedule: Schedule) -> list[SpeechTurn]:
+    """Every scheduled speech clip of the cast, by start time."""
+    turns = []
+    for track in project.tracks:
+        if track.character_id is None:
+            continue
+        for clip in track.clips:
+            span = schedule.clip_ranges.get(clip.id)
+            if isinstance(clip.content, SpeechContent) and span is not None:
+                turns.append(SpeechTurn(clip.id, track.character_id, span.start_s, span.end_s))
+    return sorted(turns, key=lambda t: (t.start_s, t.end_s, t.clip_id))
+
+
+def find_dialogues(turns: list[SpeechTurn], gap_s: float) -> list[PointOfInterest]:
+    """Stretches of speech (gaps of at most `gap_s`) with two or more speakers."""
+    stretches: list[list[SpeechTurn]] = []
+    end = -np.inf
+    for turn in turns:
+        if stretches and turn.start_s - end <= gap_s:
+            stretches[-1].append(turn)
+            end = max(end, turn.end_s)
+        else:
+            stretches.append([turn])
+            end = turn.end_s
+    dialogues: list[PointOfInterest] = []
+    for stretch in stretches:
+        speakers = tuple(dict.fromkeys(t.character_id for t in stretch))
+        if len(speakers) >= 2:
+            n = len(dialogues) + 1
+            dialogues.append(
+                PointOfInterest(f"dialogue{n}", POIKind.DIALOGUE, speakers, tuple(stretch))
+            )
+    return dialogues
+
+
+def points_of_interest(
+    project: Project, schedule: Schedule, rules: DirectorRules
+) -> list[PointOfInterest]:
+    """The scenery, then each character, then each dialogue."""
+    cast = tuple(c.id for c in project.characters)
+    pois = [PointOfInterest(SCENERY_ID, POIKind.SCENERY, cast)]
+    pois += [PointOfInterest(c, POIKind.CHARACTER, (c,)) for c in cast]
+    gap = rules.timing["dialogue_gap_s"]
+    pois += find_dialogues(speech_turns(project, schedule), gap)
+    return pois
+
+
+@dataclass(frozen=True)
+class SampledPOIs:
+    """Points of interest sampled at `times`: P points, E emotions, N samples."""
+
+    times: Float
+    pois: tuple[PointOfInterest, ...]
+    priority: Float
+    """(P, N)"""
+    intensity: Float
+    """(P, E, N) emotion intensities, EMOTIONS order."""
+    mood: Float
+    """(P, N) running valence average."""
+    target: Index
+    """(P, N) index in the cast of the character to film for each point (-1: nobody)."""
+
+    def index(self, poi_id: str) -> int:
+        for i, p in enumerate(self.pois):
+            if p.id == poi_id:
+                return i
+        raise KeyError(poi_id)
+
+
+def _spans(times: Float, spans: list[tuple[float, float]]) -> NDArray[np.bool_]:
+    """(N,) True at the samples inside any [start, end) span."""
+    inside = np.zeros(len(times), np.bool_)
+    for start, end in spans:
+        inside[np.searchsorted(times, start) : np.searchsorted(times, end)] = True
+    return inside
+
+
+def _dialogue_target(poi: PointOfInterest, cast: list[str], times: Float) -> Index:
+    """The current speaker: whoever's line started last (the first speaker before any)."""
+    starts = np.array([t.start_s for t in poi.turns])
+    speaker = np.array([cast.index(t.character_id) for t in poi.turns], np.intp)
+    turn = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(starts) - 1)
+    target: Index = speaker[turn]
+    return target
+
+
+def sample_points(
+    project: Project,
+    schedule: Schedule,
+    timeline: EmotionTimeline,
+    rules: DirectorRules,
+    times: Float,
+) -> SampledPOIs:
+    """Priorities, emotions, moods and targets of every point of interest at `times`."""
+    pois = points_of_interest(project, schedule, rules)
+    cast = [c.id for c in project.characters]
+    w = rules.priority
+    n, e = len(times), len(EMOTIONS)
+    chars = np.array([timeline.intensities(c, times) for c in cast]).reshape(len(cast), e, n)
+    turns = speech_turns(project, schedule)
+    speaking = np.array(
+        [_spans(times, [(t.start_s, t.end_s) for t in turns if t.character_id == c]) for c in cast]
+    ).reshape(len(cast), n)
+    char_priority = w["character"] + w["speaking"] * speaking + w["emotion"] * chars.max(axis=1)
+    tau = rules.mood_time_constant_s
+    char_mood = np.array([mood(valence(i), times, tau) for i in chars]).reshape(len(cast), n)
+    empty = np.zeros((e, n))
+    priority, intensity, moods, targets = [], [], [], []
+    for poi in pois:
+        members = [cast.index(c) for c in poi.participants]
+        intensity.append(chars[members].mean(axis=0) if members else empty)
+        moods.append(char_mood[members].mean(axis=0) if members else np.zeros(n))
+        first = members[0] if members else -1
+        if poi.kind is POIKind.CHARACTER:
+            priority.append(char_priority[first])
+            targets.append(np.full(n, first, np.intp))
+        elif poi.kind is POIKind.DIALOGUE:
+            span = poi.active
+            assert span is not None
+            on = _spans(times, [span]) | (times == span[1])
+            best = char_priority[members].max(axis=0) + w["dialogue_bonus"]
+            priority.append(np.where(on, best, 0.0))
+            targets.append(_dialogue_target(poi, cast, times))
+        else:
+            priority.append(np.full(n, w["scenery"]))
+            targets.append(np.full(n, first, np.intp))
+    return SampledPOIs(
+        times,
+        tuple(pois),
+        np.array(priority).reshape(len(pois), n),
+        np.array(intensity).reshape(len(pois), e, n),
+        np.array(moods).reshape(len(pois), n),
+        np.array(targets, np.intp).reshape(len(pois), n),
+    )
