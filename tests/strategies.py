@@ -141,6 +141,9 @@ def projects(draw: st.DrawFn) -> Project:
             draw(st.floats(0.5, 2)),
             draw(st.tuples(small, st.just(0.0), small)),
             draw(st.floats(-180, 180)),
+            draw(st.sampled_from(["en", "en-us", "en-gb-x-rp"])),
+            draw(st.integers(80, 450)),
+            draw(st.integers(0, 100)),
         )
         p.insert_character(i, c, character_tracks(c.id))
     for i in range(draw(st.integers(0, 2))):
@@ -215,7 +218,8 @@ def _clip(
         markers: list[str] = []
         m = draw(markup(markers, f"m{cid}"))
         time_ids.extend(markers)
-        return Clip(cid, start, SpeechContent(m), None, 1, tid)
+        audio = draw(st.sampled_from([None, f"p.assets/{cid}.wav"]))
+        return Clip(cid, start, SpeechContent(m, audio), None, 1, tid)
     if kind is TrackKind.GESTURE:
         return Clip(cid, start, draw(gesture()), draw(st.floats(0.0, 3.0)), loops, tid)
     if kind is TrackKind.CAMERA:

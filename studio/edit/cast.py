@@ -23,7 +23,7 @@ from studio.model.project import Character, Project, Prop, Relation, Track, char
 
 T = TypeVar("T", Character, Prop)
 
-CHARACTER_FIELDS = ("name", "loa", "scale", "position", "heading_deg")
+CHARACTER_FIELDS = ("name", "loa", "scale", "position", "heading_deg", "voice", "rate_wpm", "pitch")
 PROP_FIELDS = ("kind", "prop_class", "name", "position")
 SCALE_RANGE = (0.2, 5.0)
 """The scales the EML reader accepts (a fifth to five times the reference figure)."""
@@ -37,6 +37,9 @@ def check_character(character: Character) -> None:
     check_range(character.scale, "scale", *SCALE_RANGE)
     check_position(character.position)
     check_range(character.heading_deg, "heading_deg", -360.0, 360.0)
+    check_text(character.voice, "a character's voice")
+    check_range(character.rate_wpm, "rate_wpm", 80, 450)
+    check_range(character.pitch, "pitch", 0, 100)
 
 
 def check_position(position: object) -> None:

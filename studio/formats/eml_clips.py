@@ -124,12 +124,13 @@ class ClipReader:
         return self._clip(el, content, duration)
 
     def _speech(self, el: etree._Element) -> Clip | None:
-        self.v.check_attributes(el, (), (*_CLIP_ATTRS, "loops"))
+        self.v.check_attributes(el, (), (*_CLIP_ATTRS, "loops", "audio"))
         markup, markers = read_markup(el, self.v)
         self.last_markers = markers
         if not markup.children:
             self.v.warn(el, "empty <voice-text>: nothing to say")
-        return self._clip(el, SpeechContent(markup), None, TimeExpr.at(0.0))
+        audio = el.get("audio")
+        return self._clip(el, SpeechContent(markup, audio or None), None, TimeExpr.at(0.0))
 
     # -- face keys ---------------------------------------------------------------------------
     def _viseme_key(self, el: etree._Element) -> Key | None:

@@ -178,7 +178,9 @@ class EmlReader:
                 self.v.unknown_element(child, "head", ("title", "settings", "meta"))
 
     def _character(self, el: etree._Element) -> None:
-        self.v.check_attributes(el, ("id",), ("name", "loa", "scale", "position", "heading"))
+        self.v.check_attributes(
+            el, ("id",), ("name", "loa", "scale", "position", "heading", "voice", "rate", "pitch")
+        )
         ident = el.get("id")
         if ident is None or not self._claim_id(el, ident):
             return
@@ -188,7 +190,20 @@ class EmlReader:
         pos = self.v.vector(el, "position", 3, (0.0, 0.0, 0.0))
         heading = self.v.number(el, "heading", 0.0, low=-360.0, high=360.0)
         x, y, z = pos if pos is not None else (0.0, 0.0, 0.0)
-        character = Character(ident, name, loa or 2, scale or 1.0, (x, y, z), heading or 0.0)
+        voice = el.get("voice", "en").strip() or "en"
+        rate = self.v.integer(el, "rate", 175, low=80, high=450)
+        pitch = self.v.integer(el, "pitch", 50, low=0, high=100)
+        character = Character(
+            ident,
+            name,
+            loa or 2,
+            scale or 1.0,
+            (x, y, z),
+            heading or 0.0,
+            voice,
+            rate or 175,
+            50 if pitch is None else pitch,
+        )
         self.project.insert_character(
             len(self.project.characters), character, character_tracks(ident)
         )

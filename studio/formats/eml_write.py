@@ -64,6 +64,9 @@ def _cast(root: etree._Element, project: Project) -> None:
         if any(c.position):
             el.set("position", _vec(c.position))
         _set(el, "heading", _num(c.heading_deg, 0.0))
+        _set(el, "voice", None if c.voice == "en" else c.voice)
+        _set(el, "rate", None if c.rate_wpm == 175 else str(c.rate_wpm))
+        _set(el, "pitch", None if c.pitch == 50 else str(c.pitch))
     for p in project.props:
         el = etree.SubElement(
             root, "prop", {"id": p.id, "kind": p.kind, "class": p.prop_class.value}
@@ -132,6 +135,7 @@ def _clip(track_el: etree._Element, kind: TrackKind, clip: Clip) -> None:
         _set(el, "priority", None if c.priority == 0 else str(c.priority))
         _set(el, "prop", c.prop)
     elif isinstance(c, SpeechContent):
+        _set(el, "audio", c.audio)
         write_markup(el, c.markup)
     elif isinstance(c, GestureContent):
         _gesture(el, c)

@@ -36,9 +36,11 @@ class AnimationContent:
 
 @dataclass(frozen=True)
 class SpeechContent:
-    """A line of speech (EML `voice-text`)."""
+    """A line of speech (EML `voice-text`); `audio` is its synthesised WAV (a path relative to
+    the project file), once `studio speak` has made it."""
 
     markup: Markup
+    audio: str | None = None
 
     @property
     def name(self) -> str:

@@ -41,6 +41,10 @@ class Character:
     scale: float = 1.0
     position: tuple[float, float, float] = (0.0, 0.0, 0.0)
     heading_deg: float = 0.0
+    voice: str = "en"
+    """The eSpeak NG voice (a name or a language code) the character speaks with."""
+    rate_wpm: int = 175
+    pitch: int = 50
 
 
 @dataclass

@@ -29,7 +29,7 @@ def _content_fields(clip: Clip) -> Json:
     if isinstance(c, AnimationContent):
         return {"speed": c.speed, "weight": c.weight, "priority": c.priority}
     if isinstance(c, SpeechContent):
-        return {"text": clip.name, "audio": None}
+        return {"text": clip.name, "audio": c.audio}
     if isinstance(c, GestureContent):
         return {
             "handedness": c.handedness.value,
