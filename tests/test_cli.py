@@ -56,7 +56,8 @@ def test_info_json_of_the_paper_example() -> None:
     assert joy["time"] == pytest.approx(voice["start"])
     assert info["duration"] == pytest.approx(voice["end"])
     assert info["relations"] == [] and info["conflicts"] == []
-    assert any("estimated" in w for w in info["warnings"])
+    # eSpeak NG synthesised the line (through the cache), so its times are not estimates
+    assert not any("estimated" in w for w in info["warnings"])
 
 
 def test_info_text() -> None:

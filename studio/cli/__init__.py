@@ -32,12 +32,10 @@ PENDING = {
 def _cmd_info(args: argparse.Namespace) -> int:
     from studio.engine.registration import find_conflicts
     from studio.formats import eml
-    from studio.model.schedule import resolve
     from studio.model.summary import summarize, summary_text
 
-    result = eml.read(args.file)
-    extra = [p.format() for p in eml.warnings_of(result)]
-    schedule = resolve(result.project)
+    result, speech, schedule = engine_cmds.load_spoken(args.file)
+    extra = [p.format() for p in eml.warnings_of(result)] + speech.warnings
     conflicts = [
         {"a": c.a, "b": c.b, "joints": list(c.joints), "character": c.character}
         for c in find_conflicts(result.project, result.library, schedule)
@@ -125,6 +123,15 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
     p.add_argument("--into", metavar="IN.eml", help="add to this project (default: a new one)")
     p.set_defaults(run=engine_cmds.cmd_import)
+    p = sub.add_parser(
+        "speak",
+        help="synthesise the speech, write its WAVs beside the project and lip-sync it",
+        description="Synthesises every voice-text with its character's voice (eSpeak NG), writes"
+        " NAME.assets/CLIP.wav, and puts viseme keys on each speaker's viseme track.",
+    )
+    p.add_argument("file", metavar="FILE.eml")
+    p.add_argument("-o", dest="out", metavar="OUT.eml", help="save here (default: in place)")
+    p.set_defaults(run=engine_cmds.cmd_speak)
     p = sub.add_parser("direct", help=PENDING["direct"][0])
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml")
@@ -147,7 +154,7 @@ def _gui_parser() -> argparse.ArgumentParser:
         prog="studio",
         description="Opens the studio on FILE, or on the bundled example project."
         " Commands: "
-        + ", ".join(["info", "validate", "pose", "add", "import", *PENDING])
+        + ", ".join(["info", "validate", "pose", "add", "import", "speak", *PENDING])
         + " (studio COMMAND --help).",
     )
     parser.add_argument("--version", action="version", version=f"studio {__version__}")
@@ -162,7 +169,7 @@ def _open_studio(file: str | None) -> int:
 
 
 def _dispatch(argv: Sequence[str]) -> int:
-    commands = {"info", "validate", "pose", "add", "import", *PENDING}
+    commands = {"info", "validate", "pose", "add", "import", "speak", *PENDING}
     if argv and argv[0] in commands:
         args = _subcommands().parse_args(argv)
         code: int = args.run(args)

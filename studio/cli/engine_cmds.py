@@ -25,7 +25,8 @@ from studio.gesture.player import GesturePlayer
 from studio.model.content import AnimationContent
 from studio.model.kinds import TrackKind
 from studio.model.project import Character, Clip, Project, track_id
-from studio.model.schedule import resolve
+from studio.model.schedule import Schedule, resolve
+from studio.speech.project_speech import ProjectSpeech, audio_commands, speak_project, timings_of
 
 Json = dict[str, Any]
 
@@ -34,16 +35,16 @@ def _round(values: np.ndarray) -> list[float]:
     return [round(float(v), 6) for v in values]
 
 
-def evaluator_for(result: LoadResult) -> Evaluator:
+def evaluator_for(result: LoadResult, schedule: Schedule | None = None) -> Evaluator:
     """The evaluator of a loaded project, gesture keys included."""
-    schedule = resolve(result.project)
+    schedule = schedule or resolve(result.project)
     player = GesturePlayer(result.project, schedule)
     return Evaluator(result.project, result.library, schedule, procedural=player)
 
 
-def pose_json(result: LoadResult, t: float) -> Json:
+def pose_json(result: LoadResult, t: float, schedule: Schedule | None = None) -> Json:
     """The `studio pose --json` object: every joint of every character at time `t`."""
-    ev = evaluator_for(result)
+    ev = evaluator_for(result, schedule)
     characters: Json = {}
     for cid in ev.plans:
         pose = ev.pose(cid, t)
@@ -58,8 +59,8 @@ def pose_json(result: LoadResult, t: float) -> Json:
 
 
 def cmd_pose(args: argparse.Namespace) -> int:
-    result = eml.read(args.file)
-    info = pose_json(result, float(args.time))
+    result, _, schedule = load_spoken(args.file)
+    info = pose_json(result, float(args.time), schedule)
     if args.json:
         json.dump(info, sys.stdout, indent=1)
         sys.stdout.write("\n")
@@ -210,3 +211,43 @@ def _renamed(motion: Any, name: str) -> Any:
     import dataclasses
 
     return dataclasses.replace(motion, name=name)
+
+
+def load_spoken(path: str) -> tuple[LoadResult, ProjectSpeech, Schedule]:
+    """A project with its speech synthesised (through the cache) and its times resolved."""
+    result = eml.read(path)
+    speech = speak_project(result.project)
+    schedule = resolve(result.project, timings_of(result.project, speech))
+    return result, speech, schedule
+
+
+def cmd_speak(args: argparse.Namespace) -> int:
+    """Synthesise every line, write the WAVs beside the project, lip-sync, save."""
+    from studio.face.lipsync import lipsync_commands
+
+    source = Path(args.file)
+    out = Path(args.out) if args.out else source
+    result, speech, schedule = load_spoken(args.file)
+    project = result.project
+    commands, written = audio_commands(project, speech, out)
+    for clip_id, synth in speech.results.items():
+        span = schedule.clip_ranges.get(clip_id)
+        if span is not None and synth.timing.phonemes:
+            commands.append(
+                lipsync_commands(
+                    project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
+                )
+            )
+    Macro("Speak", commands).do(project)
+    try:
+        eml.write(project, out)
+    except OSError as e:
+        raise UsageError(f"cannot write {out}: {e.strerror}") from None
+    for w in speech.warnings:
+        print(f"{source}: warning: {w}", file=sys.stderr)
+    keys = sum(len(t.keys) for t in project.tracks if t.kind is TrackKind.VISEME)
+    print(
+        f"{out}: spoke {len(speech.results)} line(s), wrote {len(written)} WAV file(s),"
+        f" {keys} viseme keys"
+    )
+    return 0

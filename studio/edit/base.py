@@ -135,7 +135,10 @@ def check_like(old: object, new: object, what: str) -> None:
     number), because the writer relies on it: an enum's `.value`, a vector's three numbers.
     """
     number = (int, float)
-    if isinstance(old, number) and not isinstance(old, bool):
+    if old is None or new is None:
+        # Optional fields (a speech clip's audio, an action's prop) go between None and a value.
+        ok = old is None or isinstance(new, type(None) | str)
+    elif isinstance(old, number) and not isinstance(old, bool):
         ok = isinstance(new, number) and not isinstance(new, bool)
     else:
         ok = isinstance(new, type(old))

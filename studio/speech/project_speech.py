@@ -1,0 +1,109 @@
+"""Speaking a whole project: each speech clip with its character's voice, through the cache.
+
+`speak_project` synthesises every speech clip (unchanged lines come from the cache);
+`timings_of` gives the SpeechTimings the schedule resolves word markers with; `audio_commands`
+writes each clip's WAV into the project's assets folder and returns the edits that point the
+clips at them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from studio.core.atomic import atomic_write_bytes
+from studio.edit.base import Command
+from studio.edit.clips import SetContentField
+from studio.model.content import SpeechContent
+from studio.model.project import Character, Project
+from studio.model.speech_timing import SpeechTiming
+from studio.speech.synthesis import (
+    SpeechCache,
+    SynthResult,
+    VoiceSettings,
+    synthesize_markup,
+    write_wav,
+)
+
+
+def voice_of(character: Character) -> VoiceSettings:
+    return VoiceSettings(character.voice, int(character.rate_wpm), int(character.pitch))
+
+
+@dataclass
+class ProjectSpeech:
+    results: dict[str, SynthResult] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+    def timings(self) -> dict[str, SpeechTiming]:
+        return {cid: r.timing for cid, r in self.results.items()}
+
+
+def speak_project(project: Project, cache: SpeechCache | None = None) -> ProjectSpeech:
+    """Synthesise every speech clip of `project` (from the cache where the line is unchanged)."""
+    out = ProjectSpeech()
+    for character in project.characters:
+        settings = voice_of(character)
+        for track in project.tracks_of(character.id):
+            for clip in track.clips:
+                if not isinstance(clip.content, SpeechContent):
+                    continue
+                result = synthesize_markup(clip.content.markup, settings, cache=cache or "default")
+                out.results[clip.id] = result
+                out.warnings.extend(f"{clip.id}: {w}" for w in result.warnings)
+    out.warnings = list(dict.fromkeys(out.warnings))
+    return out
+
+
+def timings_of(project: Project, speech: ProjectSpeech) -> dict[str, SpeechTiming]:
+    """The timings by clip id, each naming the audio file its clip points at."""
+    found = {}
+    for _, clip in project.clips():
+        result = speech.results.get(clip.id)
+        if result is not None and isinstance(clip.content, SpeechContent):
+            found[clip.id] = replace(result.timing, audio=clip.content.audio)
+    return found
+
+
+def assets_folder(project_path: Path) -> Path:
+    return project_path.with_name(project_path.stem + ".assets")
+
+
+def audio_commands(
+    project: Project, speech: ProjectSpeech, project_path: Path
+) -> tuple[list[Command], list[Path]]:
+    """Write each clip's WAV into NAME.assets/ and the edits that set the clips' `audio`."""
+    folder = assets_folder(project_path)
+    commands: list[Command] = []
+    written: list[Path] = []
+    for _, clip in project.clips():
+        result = speech.results.get(clip.id)
+        if result is None or result.sample_rate == 0 or not len(result.samples):
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / f"{clip.id}.wav"
+        write_wav(path, result.samples, result.sample_rate)
+        written.append(path)
+        relative = f"{folder.name}/{path.name}"
+        assert isinstance(clip.content, SpeechContent)
+        if clip.content.audio != relative:
+            commands.append(SetContentField(clip.id, "audio", relative))
+    return commands, written
+
+
+def write_timing_sidecar(path: Path, timings: Mapping[str, SpeechTiming]) -> None:
+    """The timings as JSON beside the audio, for tools that read them (Papagayo-style)."""
+    import json
+
+    data = {
+        cid: {
+            "words": [[w.text, w.start_s, w.end_s] for w in t.words],
+            "phonemes": [[p.text, p.start_s, p.end_s] for p in t.phonemes],
+            "marks": dict(t.marks),
+            "duration_s": t.duration_s,
+            "source": t.source,
+        }
+        for cid, t in timings.items()
+    }
+    atomic_write_bytes(path, json.dumps(data, indent=1).encode(), keep_backup=False)
