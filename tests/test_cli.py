@@ -99,7 +99,6 @@ def test_not_xml_exits_2_without_traceback(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("args", "waits_for"),
     [
-        (["direct", "x.eml"], "director"),
         (["compose", "John waved.", "-o", "o.eml"], "composer"),
         (["export", "x.eml", "--vrml", "o.wrl"], "exports"),
         (["render", "x.eml", "--time", "1", "-o", "o.png"], "preview"),

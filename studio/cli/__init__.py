@@ -23,7 +23,6 @@ EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
 # Commands of SPEC.md whose capability has not landed yet, and what they wait for.
 PENDING = {
     "compose": ("natural language to timeline", "the natural-language composer (issue 6)"),
-    "direct": ("camera, lights and music from emotion", "the environment director (issue 5)"),
     "export": ("export VRML97 / X3D worlds", "the exports (issue 7)"),
     "render": ("render one preview frame off screen", "the 3D preview (issue 9)"),
 }
@@ -132,9 +131,15 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml", help="save here (default: in place)")
     p.set_defaults(run=engine_cmds.cmd_speak)
-    p = sub.add_parser("direct", help=PENDING["direct"][0])
+    p = sub.add_parser(
+        "direct",
+        help="the environment director: camera, lights and music from emotion",
+        description="Rewrites the camera, light and music tracks from the project's points of"
+        " interest and emotions (pinned shots are kept), in place unless -o.",
+    )
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml")
+    p.set_defaults(run=engine_cmds.cmd_direct)
     p = sub.add_parser("export", help=PENDING["export"][0])
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("--vrml", required=True, metavar="OUT.wrl")
@@ -154,7 +159,7 @@ def _gui_parser() -> argparse.ArgumentParser:
         prog="studio",
         description="Opens the studio on FILE, or on the bundled example project."
         " Commands: "
-        + ", ".join(["info", "validate", "pose", "add", "import", "speak", *PENDING])
+        + ", ".join(["info", "validate", "pose", "add", "import", "speak", "direct", *PENDING])
         + " (studio COMMAND --help).",
     )
     parser.add_argument("--version", action="version", version=f"studio {__version__}")
@@ -169,7 +174,7 @@ def _open_studio(file: str | None) -> int:
 
 
 def _dispatch(argv: Sequence[str]) -> int:
-    commands = {"info", "validate", "pose", "add", "import", "speak", *PENDING}
+    commands = {"info", "validate", "pose", "add", "import", "speak", "direct", *PENDING}
     if argv and argv[0] in commands:
         args = _subcommands().parse_args(argv)
         code: int = args.run(args)

@@ -251,3 +251,24 @@ def cmd_speak(args: argparse.Namespace) -> int:
         f" {keys} viseme keys"
     )
     return 0
+
+
+def cmd_direct(args: argparse.Namespace) -> int:
+    """Run the environment director: (re)write the camera, light and music tracks."""
+    from studio.director.director import direct
+
+    result, _, schedule = load_spoken(args.file)
+    project = result.project
+    macro = direct(project, schedule)
+    macro.do(project)
+    out = Path(args.out) if args.out else Path(args.file)
+    try:
+        eml.write(project, out)
+    except OSError as e:
+        raise UsageError(f"cannot write {out}: {e.strerror}") from None
+    counts = {k: len(project.track(k.value).clips) for k in TrackKind if k.is_scene}
+    print(
+        f"{out}: directed {counts[TrackKind.CAMERA]} shots, {counts[TrackKind.LIGHT]} light cues,"
+        f" {counts[TrackKind.MUSIC]} music clips"
+    )
+    return 0
