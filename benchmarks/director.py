@@ -12,12 +12,11 @@ minute and scaled to ten (it grows linearly with the samples). Goal: directing <
 from __future__ import annotations
 
 import json
-import statistics
 import time
-from collections.abc import Callable
 
 import numpy as np
 
+from benchmarks.timing import median_ms
 from studio.core.time import TimeExpr
 from studio.director import direct, plan
 from studio.director.emotion import FACE_EMOTIONS
@@ -71,22 +70,12 @@ def _naive(project: Project, schedule: Schedule, seconds: float) -> list[int]:
     return out
 
 
-def _median_ms(fn: Callable[[], object], repeat: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - t0) * 1000.0)
-    return statistics.median(times)
-
-
 def main() -> None:
     project = _project()
     schedule = resolve(project)
     result = plan(project, schedule)
-    plan_ms = _median_ms(lambda: plan(project, schedule), 5)
-    direct_ms = _median_ms(lambda: direct(project, schedule), 5)
+    plan_ms = median_ms(lambda: plan(project, schedule), 5)
+    direct_ms = median_ms(lambda: direct(project, schedule), 5)
     macro = direct(project, schedule)
     t0 = time.perf_counter()
     macro.do(project)

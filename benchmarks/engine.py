@@ -12,12 +12,10 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
-import time
-from collections.abc import Callable
 
 import numpy as np
 
+from benchmarks.timing import median_ms
 from studio.core.time import TimeExpr
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
@@ -84,16 +82,6 @@ def _project(characters: int = 3) -> Project:
     return p
 
 
-def _median_ms(fn: Callable[[], object], repeat: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - t0) * 1000.0)
-    return statistics.median(times)
-
-
 # -- the baseline: the same evaluation, one joint and one frame at a time, in plain Python ---
 def _slerp_py(a: list[float], b: list[float], u: float) -> list[float]:
     dot = sum(x * y for x, y in zip(a, b, strict=True))
@@ -149,8 +137,8 @@ def main() -> None:
         for cid in ev.plans:
             ev.pose(cid, t)
 
-    frame_ms = _median_ms(vectorised_frame, 200)
-    frame_base_ms = _median_ms(lambda: _baseline_frame(ev, t), 20)
+    frame_ms = median_ms(vectorised_frame, 200)
+    frame_base_ms = median_ms(lambda: _baseline_frame(ev, t), 20)
 
     times = np.arange(0, 60.0, 1 / 60)
     single = Project()
@@ -162,20 +150,20 @@ def main() -> None:
     solo = Evaluator(single, LIBRARY)
     skeleton = solo.plans["solo"].skeleton
 
-    minute_ms = _median_ms(lambda: solo.pose("solo", times), 10)
+    minute_ms = median_ms(lambda: solo.pose("solo", times), 10)
 
     def sample_minute_fk() -> None:
         pose = solo.pose("solo", times)
         skeleton.global_transforms(pose.rotations, pose.root_translation)
 
-    minute_fk_ms = _median_ms(sample_minute_fk, 10)
+    minute_fk_ms = median_ms(sample_minute_fk, 10)
     few = times[:120]
 
     def baseline_sample() -> None:
         rot = np.array([_baseline_frame(solo, float(x))["solo"] for x in few])
         _baseline_fk(skeleton, rot)
 
-    base_120_ms = _median_ms(baseline_sample, 3)
+    base_120_ms = median_ms(baseline_sample, 3)
     minute_base_ms = base_120_ms * len(times) / len(few)
     report = {
         "frame_3_characters_4_clips_ms": round(frame_ms, 3),

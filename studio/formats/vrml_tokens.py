@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Final, NamedTuple
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
+from studio.core.files import read_input_bytes
 
 HEADER: Final = "#VRML V2.0 utf8"
 MAX_FILE_BYTES: Final = 64 * 1024 * 1024
@@ -129,18 +130,7 @@ def number_value(text: str) -> float:
 
 def read_source(path: Path | str) -> bytes:
     """A file's bytes, or InputError (no such file, a folder, too big, not readable)."""
-    name = str(path)
-    try:
-        p = Path(path)
-        if p.stat().st_size > MAX_FILE_BYTES:
-            raise InputError.at(name, 1, 1, f"file is over {MAX_FILE_BYTES >> 20} MB")
-        return p.read_bytes()
-    except FileNotFoundError:
-        raise InputError.at(name, 1, 1, "no such file") from None
-    except IsADirectoryError:
-        raise InputError.at(name, 1, 1, "is a folder, not a file") from None
-    except PermissionError:
-        raise InputError.at(name, 1, 1, "permission denied") from None
+    return read_input_bytes(path, MAX_FILE_BYTES)
 
 
 def decode_source(data: bytes, name: str) -> tuple[str, list[Problem]]:

@@ -20,6 +20,7 @@ from pathlib import Path
 from lxml import etree
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
+from studio.core.files import read_input_bytes
 from studio.formats.vrml_motion import (
     JOINT_TYPES,
     JointInfo,
@@ -120,16 +121,7 @@ def parse_xml(data: bytes, name: str) -> XmlSource:
 
 
 def _read_bytes(path: Path, name: str) -> bytes:
-    try:
-        if path.stat().st_size > MAX_FILE_BYTES:
-            raise InputError.at(name, 1, 1, f"file is over the {MAX_FILE_BYTES >> 20} MB limit")
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise InputError.at(name, 1, 1, "no such file") from None
-    except IsADirectoryError:
-        raise InputError.at(name, 1, 1, "is a folder, not a file") from None
-    except PermissionError:
-        raise InputError.at(name, 1, 1, "permission denied") from None
+    return read_input_bytes(path, MAX_FILE_BYTES)
 
 
 def read(path: Path | str) -> X3dMotionFile:

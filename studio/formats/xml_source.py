@@ -8,7 +8,6 @@ the raw text are indexed once and matched with the elements in document order.
 from __future__ import annotations
 
 import bisect
-import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +15,7 @@ from pathlib import Path
 from lxml import etree
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
+from studio.core.files import read_input_bytes, size_text
 
 MAX_FILE_BYTES = 32 * 1024 * 1024
 """Projects larger than this are refused before reading (a 10,000-clip project is ~2 MB)."""
@@ -27,13 +27,6 @@ _TAG_SCAN = re.compile(
 
 
 _DOCTYPE = re.compile(rb"<!--.*?-->|(<!DOCTYPE)", re.DOTALL)
-
-
-def _size_text(n: int) -> str:
-    for unit, size in (("GB", 1 << 30), ("MB", 1 << 20), ("KB", 1 << 10)):
-        if n >= size:
-            return f"{n / size:.1f} {unit}"
-    return f"{n} bytes"
 
 
 @dataclass
@@ -96,7 +89,7 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
             name,
             1,
             1,
-            f"file is {_size_text(len(data))}, over the {_size_text(MAX_FILE_BYTES)} limit",
+            f"file is {size_text(len(data))}, over the {size_text(MAX_FILE_BYTES)} limit",
         )
     doctype = next((m for m in _DOCTYPE.finditer(data) if m.group(1)), None)
     if doctype:
@@ -143,22 +136,4 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
 
 
 def read_file(path: Path | str) -> XmlSource:
-    p = Path(path)
-    name = str(path)
-    try:
-        size = os.stat(p).st_size
-        if size > MAX_FILE_BYTES:
-            raise InputError.at(
-                name,
-                1,
-                1,
-                f"file is {_size_text(size)}, over the {_size_text(MAX_FILE_BYTES)} limit",
-            )
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError.at(name, 1, 1, "no such file") from None
-    except IsADirectoryError:
-        raise InputError.at(name, 1, 1, "is a folder, not a file") from None
-    except PermissionError:
-        raise InputError.at(name, 1, 1, "permission denied") from None
-    return parse_bytes(data, name)
+    return parse_bytes(read_input_bytes(path, MAX_FILE_BYTES), str(path))
