@@ -5,8 +5,9 @@ project imported. Looked up by name; each carries its registration row and body 
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from importlib import resources
+from importlib.resources.abc import Traversable
 
 from studio.engine.motion import Motion
 from studio.engine.motion_json import read_motion_text
@@ -17,47 +18,64 @@ SUFFIX = ".motion.json"
 
 
 class MotionLibrary(Mapping[str, Motion]):
-    """Name -> Motion. Later additions with the same name shadow earlier ones."""
+    """Name -> Motion. Later additions with the same name shadow earlier ones. Motions may be
+    given as loaders, read the first time they are looked up (so a lookup of names is cheap)."""
 
-    def __init__(self, motions: Iterable[Motion] = ()) -> None:
+    def __init__(
+        self,
+        motions: Iterable[Motion] = (),
+        loaders: Mapping[str, Callable[[], Motion]] | None = None,
+    ) -> None:
+        self._loaders: dict[str, Callable[[], Motion]] = dict(loaders or {})
         self._motions: dict[str, Motion] = {}
         for m in motions:
+            self._loaders.pop(m.name, None)
             self._motions[m.name] = m
 
     def __getitem__(self, name: str) -> Motion:
+        if name not in self._motions:
+            loader = self._loaders.pop(name)  # KeyError for an unknown name
+            self._motions[name] = loader()
         return self._motions[name]
 
     def __iter__(self) -> Iterator[str]:
-        return iter(self._motions)
+        return iter([*self._motions, *self._loaders])
 
     def __len__(self) -> int:
-        return len(self._motions)
+        return len(self._motions) + len(self._loaders)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._motions or name in self._loaders
 
     def with_motions(self, motions: Iterable[Motion]) -> MotionLibrary:
         """This library plus `motions` (a project's imported animations)."""
-        return MotionLibrary([*self._motions.values(), *motions])
+        return MotionLibrary([*self._motions.values(), *motions], self._loaders)
 
     def categories(self) -> dict[str, list[str]]:
         out: dict[str, list[str]] = {}
-        for m in self._motions.values():
-            out.setdefault(m.category, []).append(m.name)
+        for name in self:
+            out.setdefault(self[name].category, []).append(name)
         return {k: sorted(v) for k, v in sorted(out.items())}
 
     def closest(self, name: str, n: int = 3) -> list[str]:
         """Known names that look like `name`, for "unknown animation" messages."""
         import difflib
 
-        return difflib.get_close_matches(name, list(self._motions), n=n, cutoff=0.5)
+        return difflib.get_close_matches(name, list(self), n=n, cutoff=0.5)
+
+
+def _loader(entry: Traversable, source: str) -> Callable[[], Motion]:
+    return lambda: read_motion_text(entry.read_text(encoding="utf-8"), source)
 
 
 @functools.cache
 def builtin_library() -> MotionLibrary:
-    """The animations that ship with the studio (read once)."""
+    """The animations that ship with the studio (each read the first time it is used)."""
     folder = resources.files(MOTIONS_PACKAGE).joinpath(MOTIONS_FOLDER)
-    motions = []
+    loaders: dict[str, Callable[[], Motion]] = {}
     if folder.is_dir():
         for entry in sorted(folder.iterdir(), key=lambda e: e.name):
             if entry.name.endswith(SUFFIX):
-                source = f"studio/data/{MOTIONS_FOLDER}/{entry.name}"
-                motions.append(read_motion_text(entry.read_text(encoding="utf-8"), source))
-    return MotionLibrary(motions)
+                name = entry.name.removesuffix(SUFFIX)
+                loaders[name] = _loader(entry, f"studio/data/{MOTIONS_FOLDER}/{entry.name}")
+    return MotionLibrary(loaders=loaders)
