@@ -21,6 +21,7 @@ from studio.model.content import (
 )
 from studio.model.kinds import (
     CameraAngle,
+    Emotion,
     Expression,
     GestureCoords,
     Handedness,
@@ -36,6 +37,7 @@ from studio.model.markup import Markup, MarkupElement, MarkupNode
 from studio.model.project import (
     Character,
     Clip,
+    EmotionKey,
     ExpressionKey,
     Project,
     Prop,
@@ -182,6 +184,10 @@ def projects(draw: st.DrawFn) -> Project:
                 e = draw(st.sampled_from(Expression))
                 interp = draw(st.sampled_from(Interpolation))
                 track.keys.append(ExpressionKey(draw(time_expr(time_ids)), e, draw(unit), interp))
+            for _ in range(draw(st.integers(0, 2))):
+                feel = draw(st.sampled_from(Emotion))
+                interp = draw(st.sampled_from(Interpolation))
+                track.keys.append(EmotionKey(draw(time_expr(time_ids)), feel, draw(unit), interp))
     clip_ids = [c.id for _, c in p.clips()]
     if len(clip_ids) >= 2:
         for _ in range(draw(st.integers(0, 2))):

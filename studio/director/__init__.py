@@ -1,8 +1,9 @@
 """The environment director: points of interest, emotions, camera, lights, music."""
 
 from studio.director.director import DirectorPlan, Shot, direct, plan
-from studio.director.emotion import Emotion, EmotionKey, EmotionTimeline
+from studio.director.emotion import EmotionKey, EmotionTimeline
 from studio.director.rules import DirectorRules, rules_for
+from studio.model.kinds import Emotion
 
 __all__ = [
     "DirectorPlan",

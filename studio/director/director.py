@@ -29,7 +29,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from studio.core.time import TimeExpr
-from studio.director.emotion import EmotionKey, EmotionTimeline, emotion_at, strongest
+from studio.director.emotion import (
+    EmotionKey,
+    EmotionTimeline,
+    emotion_at,
+    project_emotion_keys,
+    strongest,
+)
 from studio.director.lighting import light_contents
 from studio.director.music import MusicLibrary, project_seed
 from studio.director.poi import POIKind, SampledPOIs, sample_points
@@ -279,7 +285,8 @@ def plan(
     duration = directed_duration(project, schedule, kept)
     hz = r.timing["sample_hz"]
     times = np.arange(int(np.floor(duration * hz + EPS)) + 1) / hz
-    timeline = EmotionTimeline(project, schedule, extra_keys)
+    keys = [*project_emotion_keys(project, schedule), *extra_keys]
+    timeline = EmotionTimeline(project, schedule, keys)
     sp = sample_points(project, schedule, timeline, r, times)
     if duration <= EPS:
         return DirectorPlan((), (), (), sp, kept)

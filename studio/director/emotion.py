@@ -22,35 +22,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from enum import StrEnum
 
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.model.kinds import Expression, Interpolation, TrackKind
+from studio.model.kinds import Emotion, Expression, Interpolation, TrackKind
+from studio.model.project import EmotionKey as ModelEmotionKey
 from studio.model.project import ExpressionKey, Project
 from studio.model.schedule import Schedule
 
 Float = NDArray[np.float64]
-
-
-class Emotion(StrEnum):
-    """The six basic emotions and the OCC emotions the director's rules use."""
-
-    JOY = "joy"
-    SADNESS = "sadness"
-    ANGER = "anger"
-    FEAR = "fear"
-    DISGUST = "disgust"
-    SURPRISE = "surprise"
-    PRIDE = "pride"  # OCC attribution: approving of one's own action (low-angle shots)
-    SHAME = "shame"  # OCC attribution: disapproving of one's own action
-    HOPE = "hope"  # OCC prospect: a desirable event may come
-    RELIEF = "relief"  # OCC prospect: a feared event did not come
-    DISTRESS = "distress"  # OCC well-being: an undesirable event (what sadness appraises)
-    GRATITUDE = "gratitude"  # OCC compound: joy + admiration of another's action
-    REPROACH = "reproach"  # OCC attribution: disapproving of another's action (part of anger)
-    ADMIRATION = "admiration"  # OCC attribution: approving of another's action
 
 
 EMOTIONS: tuple[Emotion, ...] = tuple(Emotion)
@@ -246,3 +227,21 @@ def strongest(intensity: Float, threshold: float) -> tuple[NDArray[np.intp], Flo
 
 def emotion_at(index: int) -> Emotion | None:
     return EMOTIONS[index] if index >= 0 else None
+
+
+def project_emotion_keys(project: Project, schedule: Schedule) -> list[EmotionKey]:
+    """The explicit emotion keys on the characters' expression tracks, in project seconds."""
+    found = []
+    for character in project.characters:
+        for track in project.tracks_of(character.id):
+            if track.kind is not TrackKind.EXPRESSION:
+                continue
+            for i, key in enumerate(track.keys):
+                time = schedule.key_times.get((track.id, i))
+                if isinstance(key, ModelEmotionKey) and time is not None:
+                    found.append(
+                        EmotionKey(
+                            character.id, time, key.emotion, key.intensity, key.interpolation
+                        )
+                    )
+    return found

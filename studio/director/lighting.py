@@ -23,10 +23,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from studio.director.cinematography import ShotCamera, Vec3, frame_character, shot_camera
-from studio.director.emotion import VALENCE_SIGN, Emotion
+from studio.director.emotion import VALENCE_SIGN
 from studio.director.rules import Color, DirectorRules
 from studio.model.content import LightContent
-from studio.model.kinds import CameraAngle, LightRole, ShotDistance
+from studio.model.kinds import CameraAngle, Emotion, LightRole, ShotDistance
 from studio.model.project import Character, Clip, Project
 from studio.model.schedule import Schedule
 

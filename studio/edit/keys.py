@@ -14,11 +14,14 @@ from studio.edit.base import (
     check_range,
     check_time_ref,
 )
-from studio.model.kinds import Expression, Interpolation, TrackKind
-from studio.model.project import ExpressionKey, Key, Project, Track, VisemeKey
+from studio.model.kinds import Emotion, Expression, Interpolation, TrackKind
+from studio.model.project import EmotionKey, ExpressionKey, Key, Project, Track, VisemeKey
 
-KEY_TYPE: dict[TrackKind, type] = {TrackKind.VISEME: VisemeKey, TrackKind.EXPRESSION: ExpressionKey}
-"""The key each key-holding track kind takes."""
+KEY_TYPE: dict[TrackKind, type | tuple[type, ...]] = {
+    TrackKind.VISEME: VisemeKey,
+    TrackKind.EXPRESSION: (ExpressionKey, EmotionKey),
+}
+"""The keys each key-holding track kind takes."""
 
 
 def _key_track(project: Project, track_id: str) -> Track:
@@ -31,10 +34,15 @@ def _key_track(project: Project, track_id: str) -> Track:
 def check_key(project: Project, track: Track, key: object) -> Key:
     """ValueError unless `key` fits `track` and would read back from a saved file."""
     if not isinstance(key, KEY_TYPE[track.kind]):
-        raise ValueError(f"a {track.kind.value} track takes a {KEY_TYPE[track.kind].__name__}")
-    assert isinstance(key, VisemeKey | ExpressionKey)
+        raise ValueError(f"a {track.kind.value} track does not take a {type(key).__name__}")
+    assert isinstance(key, VisemeKey | ExpressionKey | EmotionKey)
     check_time_ref(project, key.time)
-    check_range(key.weight, "weight", 0.0, 1.0)
+    if isinstance(key, EmotionKey):
+        check_range(key.intensity, "intensity", 0.0, 1.0)
+        if not isinstance(key.emotion, Emotion):
+            raise ValueError(f"unknown emotion {key.emotion!r}")
+    else:
+        check_range(key.weight, "weight", 0.0, 1.0)
     if not isinstance(key.interpolation, Interpolation):
         raise ValueError(f"unknown interpolation {key.interpolation!r}")
     if isinstance(key, VisemeKey):
@@ -42,7 +50,7 @@ def check_key(project: Project, track: Track, key: object) -> Key:
         if key.viseme not in visemes:
             vset = project.settings.viseme_set.value
             raise ValueError(f"'{key.viseme}' is not a viseme of the {vset} set")
-    elif not isinstance(key.expression, Expression):
+    elif isinstance(key, ExpressionKey) and not isinstance(key.expression, Expression):
         raise ValueError(f"unknown expression {key.expression!r}")
     return key
 
@@ -55,6 +63,8 @@ def _same_slot(a: Key, b: Key) -> bool:
         return a.viseme == b.viseme
     if isinstance(a, ExpressionKey) and isinstance(b, ExpressionKey):
         return a.expression is b.expression
+    if isinstance(a, EmotionKey) and isinstance(b, EmotionKey):
+        return a.emotion is b.emotion
     return False
 
 

@@ -9,11 +9,11 @@ from __future__ import annotations
 import itertools
 
 from studio.model.kinds import Interpolation, TrackKind
-from studio.model.project import ExpressionKey, Key, Project, VisemeKey
+from studio.model.project import ExpressionKey, Project, VisemeKey
 from studio.model.schedule import Schedule
 
 
-def _name(key: Key) -> str:
+def _name(key: VisemeKey | ExpressionKey) -> str:
     return key.viseme if isinstance(key, VisemeKey) else key.expression.value
 
 

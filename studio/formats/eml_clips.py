@@ -26,6 +26,7 @@ from studio.model.content import (
 )
 from studio.model.kinds import (
     CameraAngle,
+    Emotion,
     Expression,
     GestureCoords,
     Handedness,
@@ -35,7 +36,7 @@ from studio.model.kinds import (
     TrackKind,
     Valence,
 )
-from studio.model.project import Clip, ExpressionKey, Key, Project, Track, VisemeKey
+from studio.model.project import Clip, EmotionKey, ExpressionKey, Key, Project, Track, VisemeKey
 
 ITEM_ELEMENT = {
     TrackKind.BODY: "animation",
@@ -50,6 +51,8 @@ ITEM_ELEMENT = {
 """The one element each track kind holds."""
 
 _CLIP_ATTRS = ("id", "time", "timeId")
+EMOTION_ELEMENT = "emotion-key"
+"""Expression tracks also hold what a character feels, shown or not."""
 
 
 class ClipReader:
@@ -71,8 +74,13 @@ class ClipReader:
     def read(self, track: Track, el: etree._Element) -> Clip | Key | None:
         self.last_markers = []
         expected = ITEM_ELEMENT[track.kind]
+        if track.kind is TrackKind.EXPRESSION and el.tag == EMOTION_ELEMENT:
+            return self._emotion_key(el)
         if el.tag != expected:
-            self.v.unknown_element(el, f"track kind='{track.kind.value}'", (expected,))
+            allowed = (
+                (expected, EMOTION_ELEMENT) if track.kind is TrackKind.EXPRESSION else (expected,)
+            )
+            self.v.unknown_element(el, f"track kind='{track.kind.value}'", allowed)
             return None
         return self._readers[track.kind](el)
 
@@ -168,6 +176,16 @@ class ClipReader:
         if time is None or weight is None or interp is None or expression is None:
             return None
         return ExpressionKey(time, expression, weight, interp)
+
+    def _emotion_key(self, el: etree._Element) -> Key | None:
+        self.v.check_attributes(el, ("time", "emotion"), ("intensity", "interpolation"))
+        time = self.v.time(el, "time")
+        emotion = self.v.enum(el, "emotion", Emotion)
+        intensity = self.v.number(el, "intensity", 1.0, low=0.0, high=1.0)
+        interp = self.v.enum(el, "interpolation", Interpolation, Interpolation.LINEAR)
+        if time is None or emotion is None or intensity is None or interp is None:
+            return None
+        return EmotionKey(time, emotion, intensity, interp)
 
     # -- gesture -----------------------------------------------------------------------------
     def _phase_time(self, el: etree._Element) -> PhaseTime | None:

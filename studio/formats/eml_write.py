@@ -24,7 +24,15 @@ from studio.model.content import (
     SpeechContent,
 )
 from studio.model.kinds import GestureCoords, Interpolation, TrackKind, Valence
-from studio.model.project import SCHEMA_VERSION, Clip, ExpressionKey, Key, Project, Track
+from studio.model.project import (
+    SCHEMA_VERSION,
+    Clip,
+    EmotionKey,
+    ExpressionKey,
+    Key,
+    Project,
+    Track,
+)
 
 INDENT = "  "
 MIXED_CONTENT = {"voice-text"}
@@ -161,7 +169,12 @@ def _clip(track_el: etree._Element, kind: TrackKind, clip: Clip) -> None:
 
 
 def _key(track_el: etree._Element, key: Key) -> None:
-    if isinstance(key, ExpressionKey):
+    if isinstance(key, EmotionKey):
+        el = etree.SubElement(track_el, "emotion-key")
+        el.set("time", str(key.time))
+        el.set("emotion", key.emotion.value)
+        el.set("intensity", format_number(key.intensity))
+    elif isinstance(key, ExpressionKey):
         el = etree.SubElement(track_el, "body-set-control-parameter")
         el.set("time", str(key.time))
         el.set("parameterId", key.expression.value.capitalize())

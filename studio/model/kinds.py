@@ -76,6 +76,26 @@ class Expression(StrEnum):
     SURPRISE = "surprise"
 
 
+class Emotion(StrEnum):
+    """What a character feels (OCC theory): the six basic emotions and the OCC emotions the
+    director's rules use. Explicit emotion keys name them; the face shows only the six."""
+
+    JOY = "joy"
+    SADNESS = "sadness"
+    ANGER = "anger"
+    FEAR = "fear"
+    DISGUST = "disgust"
+    SURPRISE = "surprise"
+    PRIDE = "pride"  # OCC attribution: approving of one's own action (low-angle shots)
+    SHAME = "shame"  # OCC attribution: disapproving of one's own action
+    HOPE = "hope"  # OCC prospect: a desirable event may come
+    RELIEF = "relief"  # OCC prospect: a feared event did not come
+    DISTRESS = "distress"  # OCC well-being: an undesirable event (what sadness appraises)
+    GRATITUDE = "gratitude"  # OCC compound: joy + admiration of another's action
+    REPROACH = "reproach"  # OCC attribution: disapproving of another's action (part of anger)
+    ADMIRATION = "admiration"  # OCC attribution: approving of another's action
+
+
 class VisemeSet(StrEnum):
     MINIMAL = "minimal"
     MPEG4 = "mpeg4"

@@ -19,6 +19,7 @@ from studio.model.kinds import (
     CHARACTER_MODALITIES,
     SCENE_KINDS,
     BodyChannel,
+    Emotion,
     Expression,
     Interpolation,
     PropClass,
@@ -94,7 +95,18 @@ class ExpressionKey:
     interpolation: Interpolation = Interpolation.LINEAR
 
 
-Key = VisemeKey | ExpressionKey
+@dataclass(frozen=True)
+class EmotionKey:
+    """What a character feels from `time` on (OCC emotion, intensity 0-1), whether or not the
+    face shows it; the director's camera, lights and music follow it."""
+
+    time: TimeExpr
+    emotion: Emotion
+    intensity: float = 1.0
+    interpolation: Interpolation = Interpolation.LINEAR
+
+
+Key = VisemeKey | ExpressionKey | EmotionKey
 
 
 @dataclass

@@ -81,6 +81,11 @@ def _key_json(track: Track, index: int, schedule: Schedule) -> Json:
         out["viseme"] = key.viseme
     elif isinstance(key, ExpressionKey):
         out["expression"] = key.expression.value
+    else:
+        out["emotion"] = key.emotion.value
+        out["intensity"] = key.intensity
+        out["interpolation"] = key.interpolation.value
+        return out
     out["weight"] = key.weight
     out["interpolation"] = key.interpolation.value
     return out
@@ -151,8 +156,9 @@ def summary_text(info: Json) -> str:
                     f"  {item['name']}" + (f" x{item['loops']}" if item["loops"] != 1 else "")
                 )
             else:
-                what = item.get("viseme") or item.get("expression")
-                lines.append(f"    key {item['time']:>8.3f}  {what} {item['weight']}")
+                what = item.get("viseme") or item.get("expression") or item.get("emotion")
+                amount = item.get("weight", item.get("intensity"))
+                lines.append(f"    key {item['time']:>8.3f}  {what} {amount}")
     for r in info["relations"]:
         lines.append(f"  relation: {r['a']} {r['relation']} {r['b']}")
     for c in info["conflicts"]:

@@ -19,7 +19,7 @@ from studio.model.content import (
     SpeechContent,
 )
 from studio.model.kinds import TrackKind
-from studio.model.project import Character, Clip, ExpressionKey, Key, Project, Track
+from studio.model.project import Character, Clip, EmotionKey, ExpressionKey, Key, Project, Track
 from studio.model.schedule import Schedule
 
 COLUMNS = ("Name", "Start (s)", "End (s)", "Details")
@@ -56,6 +56,8 @@ def clip_label(clip: Clip, schedule: Schedule) -> str:
 
 
 def key_value(key: Key) -> str:
+    if isinstance(key, EmotionKey):
+        return f"feels {key.emotion.value} {key.intensity:.1f}"
     what = key.expression.value if isinstance(key, ExpressionKey) else key.viseme
     return f"{what} {key.weight:.1f}"
 

@@ -7,11 +7,10 @@ import math
 import numpy as np
 
 from studio.director import direct, plan
-from studio.director.emotion import Emotion
 from studio.director.lighting import light_contents, lights_at, three_point_positions
 from studio.director.rules import default_rules
 from studio.model.content import LightContent
-from studio.model.kinds import Expression, LightRole
+from studio.model.kinds import Emotion, Expression, LightRole
 from studio.model.schedule import resolve
 from tests.director import cast, feel
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from studio.director.emotion import INDEX, Emotion, EmotionTimeline
+from studio.director.emotion import INDEX, EmotionTimeline
 from studio.director.poi import POIKind, SpeechTurn, find_dialogues, sample_points
 from studio.director.rules import default_rules
-from studio.model.kinds import Expression
+from studio.model.kinds import Emotion, Expression
 from studio.model.schedule import resolve
 from tests.director import cast, feel, say
 
