@@ -96,20 +96,6 @@ def test_not_xml_exits_2_without_traceback(tmp_path: Path) -> None:
     assert run.stderr.startswith(f"{bad}:1:1: not well-formed XML")
 
 
-@pytest.mark.parametrize(
-    ("args", "waits_for"),
-    [
-        (["compose", "John waved.", "-o", "o.eml"], "composer"),
-        (["export", "x.eml", "--vrml", "o.wrl"], "exports"),
-        (["render", "x.eml", "--time", "1", "-o", "o.png"], "preview"),
-    ],
-)
-def test_commands_still_to_come_say_what_they_wait_for(args: list[str], waits_for: str) -> None:
-    run = studio(*args)
-    assert run.returncode == 2
-    assert "not available yet" in run.stderr and waits_for in run.stderr
-
-
 def test_usage_errors_exit_2() -> None:
     run = studio("info")
     assert run.returncode == 2 and "usage" in run.stderr.lower()

@@ -1,0 +1,233 @@
+"""Semantic analysis: clauses become events with an agent, a library animation, its loop count,
+the props it handles or goes to, speech and emotion; names and pronouns become characters.
+
+Boundedness and iteration follow Tables 2 and 3 of the CONFUCIUS paper: "for hours" or "until
+midnight" loop an unbounded activity and add (or enhance) repetition of a bounded repeatable
+one, capped at `MEASURE_MAX_LOOPS` passes or `MEASURE_MAX_S` seconds; on a bounded unrepeatable
+event they are reported as odd. "re-" means two passes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from studio.composer.lexicon import Lexicon, VerbSense
+from studio.composer.parse import Clause, Mention, NounPhrase, Sentence
+from studio.core.ids import next_id, slug, unique_id
+from studio.engine.library import MotionLibrary
+from studio.engine.motion import LoopMode
+from studio.engine.props import UnknownPropError, catalogue
+from studio.model.kinds import Expression, PropClass
+from studio.model.project import Project
+
+MEASURE_MAX_LOOPS = 10
+MEASURE_MAX_S = 20.0
+
+
+@dataclass
+class CastMember:
+    id: str
+    name: str
+    gender: str
+    new: bool
+    index: int
+
+
+@dataclass
+class PropRef:
+    id: str
+    kind: str
+    prop_class: PropClass
+    name: str
+    new: bool
+
+
+@dataclass
+class Event:
+    clause: Clause
+    agents: list[str]
+    animation: str | None = None
+    sense: VerbSense | None = None
+    loops: int = 1
+    prop: PropRef | None = None
+    goal: PropRef | None = None
+    path: str | None = None
+    recipient: str | None = None
+    speech: str | None = None
+    voice: dict[str, str] = field(default_factory=dict)
+    emotion: tuple[Expression, float] | None = None
+    manner: bool = True
+    """The emotion colours this event only (happily), rather than a state that lasts (felt ill)."""
+
+
+@dataclass
+class SentenceEvents:
+    sentence: Sentence
+    events: list[Event | None]
+
+
+class Interpreter:
+    """Turns analysed sentences into events, keeping the cast and props it meets."""
+
+    def __init__(self, lex: Lexicon, project: Project, library: MotionLibrary) -> None:
+        self.lex, self.library = lex, library
+        self.taken = set(project.ids())
+        self.cast: list[CastMember] = [
+            CastMember(c.id, c.name, lex.names.get(c.name.lower(), "?"), False, i)
+            for i, c in enumerate(project.characters)
+        ]
+        self.props = [PropRef(p.id, p.kind, p.prop_class, p.name, False) for p in project.props]
+        self.recent: list[str] = []
+        self.last_agents: list[str] = []
+        self.problems: list[str] = []
+
+    # -- characters ------------------------------------------------------------------------
+    def character(self, m: Mention) -> str | None:
+        low = m.word.lower()
+        if m.pronoun:
+            return self._pronoun(low)
+        for c in self.cast:
+            if low in (c.id, c.name.lower()):
+                self._touch(c.id)
+                return c.id
+        ident = unique_id(slug(m.word, "actor"), self.taken)
+        self.taken.add(ident)
+        gender = self.lex.names.get(low, "?")
+        self.cast.append(CastMember(ident, m.word, gender, True, len(self.cast)))
+        self._touch(ident)
+        return ident
+
+    def _touch(self, ident: str) -> None:
+        self.recent = [ident, *[r for r in self.recent if r != ident]]
+
+    def _pronoun(self, low: str) -> str | None:
+        gender = self.lex.pronouns.get(low, "any")
+        if gender == "plural":
+            return None
+        by_id = {c.id: c for c in self.cast}
+        for ident in self.recent:
+            if gender == "any" or by_id[ident].gender in (gender, "?"):
+                self._touch(ident)
+                return ident
+        return self.recent[0] if self.recent else None
+
+    def agents(self, c: Clause) -> list[str]:
+        if any(m.pronoun and self.lex.pronouns.get(m.word.lower()) == "plural" for m in c.subjects):
+            return list(self.last_agents)
+        found = [a for a in (self.character(m) for m in c.subjects) if a is not None]
+        return found or list(self.last_agents)
+
+    # -- props ---------------------------------------------------------------------------------
+    def prop(self, np: NounPhrase) -> PropRef | None:
+        head = np.head
+        if self.lex.listed("nonprops", head) or head in self.lex.names:
+            return None
+        for p in self.props:
+            if head in (p.kind, p.name):
+                return p
+        kind = self._kind(head)
+        if kind is None:
+            self.problems.append(f"no prop for '{np.words}': the catalogue has no {head!r}")
+            return None
+        entry = catalogue().resolve(kind).entry
+        ident = next_id(slug(kind, "prop"), self.taken)
+        self.taken.add(ident)
+        ref = PropRef(ident, kind, entry.prop_class, head, True)
+        self.props.append(ref)
+        return ref
+
+    def _kind(self, head: str) -> str | None:
+        seen = []
+        word: str | None = self.lex.places.get(head, head)
+        while word is not None and word not in seen:
+            seen.append(word)
+            try:
+                catalogue().resolve(word)
+                return word
+            except UnknownPropError:
+                word = self.lex.hypernyms.get(word)
+        return None
+
+    # -- events --------------------------------------------------------------------------------
+    def sentence(self, s: Sentence) -> SentenceEvents:
+        return SentenceEvents(s, [self.event(c) for c in s.clauses])
+
+    def event(self, c: Clause) -> Event | None:
+        agents = self.agents(c)
+        if not agents:
+            self.problems.append(f"'{c.text}': nobody to do it (no name or pronoun to resolve)")
+            return None
+        self.last_agents = agents
+        e = Event(c, agents, emotion=c.emotion)
+        verb = c.verb or ""
+        if c.quote is not None:
+            e.speech = c.quote
+            e.voice = dict(self.lex.communication.get(verb, {}))
+        if verb in self.lex.verbs:
+            self._action(e, self.lex.verbs[verb])
+        elif verb in self.lex.communication:
+            if c.quote is None:
+                self.problems.append(f"'{c.text}': '{c.verb_word}' without a quoted line to say")
+                return None
+        elif self.lex.listed("copulas", verb) and c.emotion is not None:
+            e.manner = False
+        elif c.verb is None and c.quote is None and c.emotion is None:
+            self.problems.append(f"'{c.text}': no verb found")
+            return None
+        elif c.quote is None:
+            self._unknown(c)
+            return None
+        return e
+
+    def _unknown(self, c: Clause) -> None:
+        close = self.lex.closest_verbs(c.verb or "")
+        hint = f" (closest: {', '.join(close)})" if close else " (no close verb in the lexicon)"
+        if self.lex.listed("copulas", c.verb or ""):
+            self.problems.append(f"'{c.text}': cannot show '{c.text}' (no feeling word)")
+        else:
+            self.problems.append(f"unknown verb '{c.verb}'{hint} in '{c.text}'")
+
+    def _action(self, e: Event, sense: VerbSense) -> None:
+        c = e.clause
+        e.sense, e.animation = sense, sense.animation
+        nps = [*c.objects, *(np for role, np in c.paths if role == "at")]
+        goals = [(role, np) for role, np in c.paths if role != "at"]
+        if sense.path is not None and c.objects:
+            goals.insert(0, (sense.path, c.objects[0]))
+            nps = nps[1:]
+        if goals:
+            e.path, e.goal = goals[0][0], self.prop(goals[0][1])
+        if nps:
+            e.prop = self.prop(nps[0])
+        if c.persons:
+            e.recipient = self.character(c.persons[0])
+            self.last_agents = e.agents
+        e.loops = self._loops(e, sense)
+
+    def _loops(self, e: Event, sense: VerbSense) -> int:
+        c = e.clause
+        motion = self.library[sense.animation]
+        bounded = motion.bounded if sense.bounded is None else sense.bounded
+        repeatable = motion.repeatable if sense.repeatable is None else sense.repeatable
+        loops = sense.loops
+        if c.re_prefix:
+            loops = 2
+        if c.repetition is not None:
+            loops = c.repetition
+        if c.measure is None:
+            return max(1, loops)
+        if bounded and not repeatable:
+            self.problems.append(
+                f"'{c.text}' is odd: {sense.lemma} is bounded and cannot be measured"
+                f" '{c.measure}'; shown once"
+            )
+            return max(1, loops)
+        cap = max(1, min(MEASURE_MAX_LOOPS, math.floor(MEASURE_MAX_S / motion.duration_s)))
+        how = "loops" if not bounded else "repeats" if loops == 1 else "repeats more"
+        self.problems.append(
+            f"'{c.measure}' {how} {sense.animation}: shown as {cap} passes"
+            f" ({cap * motion.duration_s:g} s; the composer caps a measured activity at"
+            f" {MEASURE_MAX_LOOPS} passes or {MEASURE_MAX_S:g} s)"
+        )
+        return cap if motion.loop is not LoopMode.ONCE or not bounded else max(cap, loops)
