@@ -1,0 +1,323 @@
+"""What the preview draws, as plain numpy: the unit meshes (capsule, box, cylinder) uploaded once,
+the segment table that dresses a skeleton in shaded capsules and boxes, the face mesh's static
+data, and the per-frame instance rows (a rigid model matrix, a scale + length, a colour).
+
+A capsule instance is the unit sphere split at its equator: the vertex shader scales it by
+(rx, ry, rz) and lifts its upper half by `length` along +Y, so a limb keeps round ends whatever
+its length. A box instance is the unit cube scaled by its size; a sphere is a capsule of length 0.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+from numpy.typing import NDArray
+
+from studio.engine import quaternion as quat
+from studio.engine.humanoid import Skeleton
+from studio.engine.props import Primitive
+from studio.face.model import FaceModel
+
+Float = NDArray[np.float64]
+F32 = NDArray[np.float32]
+INSTANCE_FLOATS = 24
+"""Per instance: model matrix (16, column-major), scale xyz + length (4), colour rgb + pattern."""
+
+
+class MeshKind(IntEnum):
+    CAPSULE = 0
+    BOX = 1
+    CYLINDER = 2
+    SMALL_CAPSULE = 3
+    """Fingers: a coarser capsule (they span a few pixels even in a close-up)."""
+    FLOOR = 4
+    """A grid of quads, fine enough to light per vertex."""
+
+
+SMALL_RADIUS_M = 0.015
+Mesh = tuple[F32, NDArray[np.int32]]
+
+
+def _indexed(rows: Sequence[tuple[float, ...]]) -> Mesh:
+    """Shared vertices and indices of a triangle list (equal rows become one vertex)."""
+    verts, inverse = np.unique(np.array(rows, np.float32), axis=0, return_inverse=True)
+    return verts, inverse.reshape(-1).astype(np.int32)
+
+
+SKIN = (0.86, 0.66, 0.54)
+HAIR = (0.22, 0.14, 0.09)
+TROUSERS = (0.18, 0.22, 0.36)
+SHOES = (0.12, 0.1, 0.09)
+SHIRTS = ((0.75, 0.25, 0.2), (0.2, 0.55, 0.35), (0.85, 0.7, 0.25), (0.4, 0.35, 0.7))
+FLOOR = (0.62, 0.6, 0.56)
+PROP_COLOURS = ((0.55, 0.38, 0.22), (0.6, 0.6, 0.62), (0.45, 0.3, 0.2), (0.7, 0.5, 0.3))
+
+
+def capsule_mesh(around: int = 12, rings: int = 3) -> Mesh:
+    """Unit capsule: (x, y, z, nx, ny, nz, cap) vertex rows and triangle indices."""
+    lats = [(-90.0 + 90.0 * i / rings, 0.0) for i in range(rings + 1)]
+    lats += [(90.0 * i / rings, 1.0) for i in range(rings + 1)]
+    verts = []
+    for lat, cap in lats:
+        phi = math.radians(lat)
+        for k in range(around + 1):
+            theta = 2.0 * math.pi * k / around
+            n = (math.cos(phi) * math.sin(theta), math.sin(phi), math.cos(phi) * math.cos(theta))
+            verts.append((*n, *n, cap))
+    width, indices = around + 1, []
+    for r in range(len(lats) - 1):
+        for k in range(around):
+            a, b = r * width + k, r * width + k + 1
+            c, d = b + width, a + width
+            indices += [a, b, c, a, c, d]
+    return np.array(verts, np.float32), np.array(indices, np.int32)
+
+
+def box_mesh() -> Mesh:
+    """Unit cube (-0.5..0.5): (x, y, z, nx, ny, nz, cap=0) rows and triangle indices."""
+    rows = []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u, v = np.roll(np.eye(3), 1, axis=0)[axis], np.roll(np.eye(3), 2, axis=0)[axis]
+            corners = [
+                0.5 * n + 0.5 * (su * u + sv * v) for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+            ]
+            for i in (0, 1, 2, 0, 2, 3):
+                rows.append((*corners[i], *n, 0.0))
+    return _indexed(rows)
+
+
+def cylinder_mesh(around: int = 20) -> Mesh:
+    """Unit cylinder (radius 1, y -0.5..0.5) with caps: vertex rows and indices."""
+    rows = []
+    for k in range(around):
+        t0, t1 = (2.0 * math.pi * i / around for i in (k, k + 1))
+        p0, p1 = (math.sin(t0), math.cos(t0)), (math.sin(t1), math.cos(t1))
+        side = [(p0, -0.5), (p1, -0.5), (p1, 0.5), (p0, 0.5)]
+        for i in (0, 1, 2, 0, 2, 3):
+            (x, z), y = side[i]
+            rows.append((x, y, z, x, 0.0, z, 0.0))
+        for y, ny in ((0.5, 1.0), (-0.5, -1.0)):
+            for x, z in ((0.0, 0.0), p0, p1):
+                rows.append((x, y, z, 0.0, ny, 0.0, 0.0))
+    return _indexed(rows)
+
+
+@dataclass(frozen=True)
+class SegmentTable:
+    """How a skeleton is dressed: per segment, the joint it rides on, its rest rotation and
+    offset in that joint's frame, its scale + length, colour and mesh kind."""
+
+    joints: NDArray[np.int64]
+    rotations: Float  # (S, 3, 3) turning the unit mesh's +Y along the segment at rest
+    offsets: Float  # (S, 3) from the joint centre, world axes at rest
+    scale_len: Float  # (S, 4)
+    colors: Float  # (S, 4)
+    kinds: NDArray[np.int64]
+
+
+def _turn_y_to(d: Float) -> Float:
+    """The shortest-arc quaternion turning +Y onto direction `d`."""
+    d = d / max(float(np.linalg.norm(d)), 1e-12)
+    axis = np.cross([0.0, 1.0, 0.0], d)
+    s = float(np.linalg.norm(axis))
+    if s < 1e-9:
+        return quat.identity() if d[1] > 0 else quat.from_axis_angle((1.0, 0.0, 0.0), math.pi)
+    return quat.from_axis_angle(axis / s, math.atan2(s, float(d[1])))
+
+
+class _Dresser:
+    def __init__(self, skeleton: Skeleton, shirt: tuple[float, float, float]) -> None:
+        self.sk, self.shirt = skeleton, shirt
+        self.rows: list[tuple[int, Float, Float, tuple[float, ...], tuple[float, ...], int]] = []
+        self.s = skeleton.scale
+
+    def first(self, *names: str) -> str:
+        return next(n for n in names if self.sk.has(n))
+
+    def point(self, ref: tuple[float, float, float]) -> Float:
+        return self.sk.rest_point(np.array(ref))
+
+    def capsule(self, joint: str, a: Float, b: Float, radii: tuple[float, float, float],
+                color: tuple[float, float, float]) -> None:  # fmt: skip
+        j = self.sk.index(joint)
+        r = np.array(radii) * self.s
+        d = b - a
+        length = float(np.linalg.norm(d))
+        q = _turn_y_to(d) if length > 1e-9 else quat.identity()
+        kind = MeshKind.SMALL_CAPSULE if max(radii) < SMALL_RADIUS_M else MeshKind.CAPSULE
+        self.rows.append((j, q, a - self.sk.centers[j], (*r, length), (*color, 0.0), kind))
+
+    def limb(self, a: str, b: str, radius: float, color: tuple[float, float, float]) -> None:
+        r = radius
+        self.capsule(a, self.sk.center(a), self.sk.center(b), (r, r, r), color)
+
+    def box(self, joint: str, centre: Float, size: tuple[float, float, float],
+            color: tuple[float, float, float]) -> None:  # fmt: skip
+        j = self.sk.index(joint)
+        scale = (*(np.array(size) * self.s), 0.0)
+        row = (j, quat.identity(), centre - self.sk.centers[j], scale, (*color, 0.0), MeshKind.BOX)
+        self.rows.append(row)
+
+
+def _dress_torso_and_head(d: _Dresser) -> None:
+    sk, p = d.sk, d.point
+    d.capsule("sacroiliac", p((0, 0.88, -0.01)), p((0, 0.97, -0.01)), (0.16, 0.08, 0.11), TROUSERS)
+    belly = d.first("vl3", "vl5")
+    d.capsule(belly, p((0, 1.02, -0.02)), p((0, 1.2, -0.02)), (0.14, 0.08, 0.1), d.shirt)
+    chest = d.first("vt6", "vt10", "vl1", "vl5")
+    d.capsule(chest, p((0, 1.26, -0.03)), p((0, 1.40, -0.03)), (0.16, 0.1, 0.11), d.shirt)
+    neck = d.first("vc4", "vc2", "skullbase")
+    d.capsule(neck, sk.center(neck) + p((0, -0.06, 0.02)) - p((0, 0, 0)), sk.center("skullbase"),
+              (0.045, 0.045, 0.045), SKIN)  # fmt: skip
+    head = sk.center("skullbase")
+    d.capsule("skullbase", head + d.s * np.array([0, 0.03, -0.04]), head + d.s * np.array([0, 0.03, -0.04]),
+              (0.07, 0.095, 0.08), SKIN)  # fmt: skip
+    hair = head + d.s * np.array([0, 0.045, -0.05])
+    d.capsule("skullbase", hair, hair, (0.076, 0.096, 0.08), HAIR)
+
+
+def _dress_side(d: _Dresser, side: str) -> None:
+    sk, sign = d.sk, 1.0 if side == "l" else -1.0
+    d.limb(f"{side}_hip", f"{side}_knee", 0.068, TROUSERS)
+    d.limb(f"{side}_knee", f"{side}_ankle", 0.05, TROUSERS)
+    ankle = sk.center(f"{side}_ankle")
+    foot = np.array([ankle[0], d.s * 0.035, ankle[2] + d.s * 0.085])
+    d.box(f"{side}_ankle", foot, (0.095, 0.07, 0.27), SHOES)
+    collar = sk.parent(f"{side}_shoulder") or "vt1"
+    base = sk.center(d.first("vt1", "vt6", "vl5")) * np.array([0, 1, 1]) + d.s * np.array(
+        [sign * 0.03, -0.01, 0.0]
+    )
+    d.capsule(collar, base, sk.center(f"{side}_shoulder"), (0.05, 0.05, 0.05), d.shirt)
+    d.limb(f"{side}_shoulder", f"{side}_elbow", 0.045, d.shirt)
+    d.limb(f"{side}_elbow", f"{side}_wrist", 0.036, d.shirt)
+    _dress_hand(d, side)
+
+
+def _dress_hand(d: _Dresser, side: str) -> None:
+    sk, wrist = d.sk, f"{side}_wrist"
+    w = sk.center(wrist)
+    d.box(wrist, w + d.s * np.array([0.0, -0.042, -0.008]), (0.028, 0.085, 0.095), SKIN)
+    if not sk.has(f"{side}_index1"):  # LOA1: a mitten for the fingers
+        tip = w + d.s * np.array([0.0, -0.17, -0.008])
+        d.capsule(wrist, w + d.s * np.array([0.0, -0.09, -0.008]), tip, (0.013, 0.013, 0.04), SKIN)
+        return
+    for finger, r in (("thumb", 0.0105), ("index", 0.0085), ("middle", 0.009), ("ring", 0.0085), ("pinky", 0.0075)):  # fmt: skip
+        chain = [f"{side}_{finger}{k}" for k in range(1, 4)]
+        for a, b in itertools.pairwise(chain):
+            d.limb(a, b, r, SKIN)
+        end = sk.center(chain[-1])
+        tip = end + 0.8 * (end - sk.center(chain[-2]))
+        d.capsule(chain[-1], end, tip, (r, r, r), SKIN)
+
+
+def segment_table(skeleton: Skeleton, shirt: tuple[float, float, float]) -> SegmentTable:
+    """The segments that dress `skeleton` (LOA1 or LOA2) as a person, sorted by mesh kind."""
+    d = _Dresser(skeleton, shirt)
+    _dress_torso_and_head(d)
+    for side in ("l", "r"):
+        _dress_side(d, side)
+    rows = sorted(d.rows, key=lambda r: r[5])
+    return SegmentTable(
+        np.array([r[0] for r in rows], np.int64),
+        quat.to_matrix(np.array([r[1] for r in rows], np.float64)),
+        np.array([r[2] for r in rows], np.float64),
+        np.array([r[3] for r in rows], np.float64),
+        np.array([r[4] for r in rows], np.float64),
+        np.array([r[5] for r in rows], np.int64),
+    )
+
+
+def instance_rows(rotations: Float, positions: Float, scale_len: Float, colors: Float) -> F32:
+    """(N, INSTANCE_FLOATS) rows of rigid transforms (rotation matrices (N, 3, 3) and
+    positions (N, 3)) and their looks."""
+    n = len(positions)
+    out = np.zeros((n, INSTANCE_FLOATS), np.float32)
+    # GL reads a matrix column by column: column c of the rotation goes to out[4c : 4c + 3].
+    out[:, [0, 1, 2, 4, 5, 6, 8, 9, 10]] = rotations.transpose(0, 2, 1).reshape(n, 9)
+    out[:, 12:15] = positions
+    out[:, 15] = 1.0
+    out[:, 16:20] = scale_len
+    out[:, 20:24] = colors
+    return out
+
+
+def posed_segments(table: SegmentTable, global_matrices: Float, joint_positions: Float) -> F32:
+    """The instance rows of a dressed skeleton in a pose: world rotation matrices (J, 3, 3)
+    and joint centres (J, 3); one numpy pass over all segments."""
+    g = global_matrices[table.joints]
+    rotations = g @ table.rotations
+    positions = joint_positions[table.joints] + np.einsum("sij,sj->si", g, table.offsets)
+    return instance_rows(rotations, positions, table.scale_len, table.colors)
+
+
+def prop_instances(
+    primitives: tuple[Primitive, ...],
+    rotation: Float,
+    translation: Float,
+    color: tuple[float, float, float],
+) -> dict[MeshKind, list[F32]]:
+    """Instance rows of a prop's catalogue primitives at a world transform, by mesh kind."""
+    out: dict[MeshKind, list[F32]] = {}
+    for prim in primitives:
+        size = np.array(prim.size_m)
+        centre = translation + quat.rotate(rotation, np.array(prim.offset_m))
+        if prim.shape == "box":
+            kind, scale = MeshKind.BOX, (*size, 0.0)
+        elif prim.shape == "sphere":
+            kind, scale = MeshKind.CAPSULE, (*(size[[0, 0, 0]] / 2.0), 0.0)
+        else:
+            kind, scale = MeshKind.CYLINDER, (size[0] / 2.0, size[1], size[0] / 2.0, 0.0)
+        matrix = quat.to_matrix(rotation)[None]
+        row = instance_rows(matrix, centre[None], np.array([scale]), np.array([(*color, 0.0)]))
+        out.setdefault(kind, []).append(row)
+    return out
+
+
+def floor_mesh(cells: int = 48) -> Mesh:
+    """The unit floor (-0.5..0.5 in x and z, y = 0, normal +Y) as a grid of `cells`² quads."""
+    ticks = np.linspace(-0.5, 0.5, cells + 1)
+    x, z = np.meshgrid(ticks, ticks)
+    verts = np.zeros((x.size, 7), np.float32)
+    verts[:, 0], verts[:, 2], verts[:, 4] = x.ravel(), z.ravel(), 1.0
+    w, indices = cells + 1, []
+    for r in range(cells):
+        for c in range(cells):
+            a = r * w + c
+            indices += [a, a + w, a + w + 1, a, a + w + 1, a + 1]
+    return verts, np.array(indices, np.int32)
+
+
+def floor_instance(centre_m: Float, size_m: float = 24.0) -> F32:
+    """The checkered floor (y = 0) around a point, on whole metres so its lighting stays put."""
+    centre = np.array([round(float(centre_m[0])), 0.0, round(float(centre_m[2]))])
+    scale = np.array([[size_m, 1.0, size_m, 0.0]])
+    return instance_rows(np.identity(3)[None], centre[None], scale, np.array([(*FLOOR, 1.0)]))
+
+
+FACE_COLOURS = {
+    "lip": (0.72, 0.36, 0.36),
+    "eye": (0.95, 0.95, 0.93),
+    "iris": (0.12, 0.2, 0.28),
+    "mouth_cavity": (0.25, 0.05, 0.06),
+}
+
+
+def face_vertex_data(face: FaceModel) -> tuple[F32, NDArray[np.int32], F32]:
+    """(V, 6) rest position + colour rows, (T*3,) indices, and the displacement fields as a
+    (V, P, 3) float32 array (P atomic parameters in `sorted(face.atomic)` order)."""
+    colours = np.tile(np.array(SKIN), (len(face.rest), 1))
+    for region, key in (("upper_lip", "lip"), ("lower_lip", "lip"), ("eye_l", "eye"),
+                        ("eye_r", "eye"), ("iris_l", "iris"), ("iris_r", "iris"),
+                        ("mouth_cavity", "mouth_cavity")):  # fmt: skip
+        colours[face.regions[region]] = FACE_COLOURS[key]
+    verts = np.concatenate([face.rest, colours], axis=1).astype(np.float32)
+    fields = np.stack([face.field(n) for n in sorted(face.atomic)], axis=1).astype(np.float32)
+    return verts, face.triangles.reshape(-1).astype(np.int32), fields

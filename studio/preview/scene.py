@@ -1,0 +1,236 @@
+"""The evaluated scene at a time, as the renderer draws it: every character's posed joints and
+face parameters, the props' transforms, the camera and the three lights. Pure data, no GL.
+
+The camera is the director's shot playing at the time (following its target's travel), else a
+camera framing every character's whole body; the lights are the director's key/fill/back
+colours and intensities, placed around what the camera looks at.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from studio.director.cinematography import shot_camera
+from studio.director.lighting import three_point_positions
+from studio.engine import quaternion as quat
+from studio.engine.evaluate import Evaluator
+from studio.engine.humanoid import Skeleton
+from studio.engine.prop_motion import prop_transforms
+from studio.engine.sites import body_sites
+from studio.face.model import face_model
+from studio.model.content import LightContent
+from studio.model.kinds import LightRole, TrackKind, VisemeSet
+from studio.model.project import Project
+from studio.preview.camera import CameraView, framing_camera, from_shot
+
+Float = NDArray[np.float64]
+Color = tuple[float, float, float]
+
+DEFAULT_LIGHTS: dict[LightRole, tuple[Color, float]] = {
+    LightRole.KEY: ((1.0, 0.97, 0.92), 0.85),
+    LightRole.FILL: ((0.92, 0.95, 1.0), 0.4),
+    LightRole.BACK: ((1.0, 1.0, 1.0), 0.45),
+}
+"""Neutral three-point lighting where the project has no light clips playing."""
+
+
+@dataclass(frozen=True)
+class CharacterFrame:
+    character_id: str
+    skeleton: Skeleton
+    global_matrices: Float  # (J, 3, 3) world rotations
+    joint_positions: Float  # (J, 3) world metres
+    face_parameters: Mapping[str, float]  # atomic parameter values, 0..1
+    index: int = 0  # the character's place in the project (its shirt colour)
+
+    def joint(self, name: str) -> Float:
+        p: Float = self.joint_positions[self.skeleton.index(name)]
+        return p
+
+
+@dataclass(frozen=True)
+class PropFrame:
+    prop_id: str
+    kind: str
+    rotation: Float  # (4,) quaternion
+    translation: Float  # (3,) metres
+
+
+@dataclass(frozen=True)
+class LightFrame:
+    role: LightRole
+    position_m: tuple[float, float, float]
+    color: Color
+    intensity: float
+
+
+@dataclass(frozen=True)
+class Scene:
+    time_s: float
+    characters: tuple[CharacterFrame, ...]
+    props: tuple[PropFrame, ...]
+    lights: tuple[LightFrame, ...]
+    camera: CameraView
+    director_camera: bool
+    """Whether `camera` is a shot of the project's camera track (else the default framing)."""
+
+
+def face_parameters(
+    viseme: Mapping[str, float],
+    expression: Mapping[str, float],
+    viseme_set: VisemeSet | str = VisemeSet.MINIMAL,
+) -> dict[str, float]:
+    """The face model's atomic parameter values for viseme and expression weights."""
+    return face_model().parameters(viseme, expression, viseme_set)
+
+
+def with_face(
+    scene: Scene, character_id: str, viseme: Mapping[str, float], expression: Mapping[str, float]
+) -> Scene:
+    """The scene with one character's face set to other viseme and expression weights."""
+    params = face_parameters(viseme, expression)
+    chars = tuple(
+        dataclasses.replace(c, face_parameters=params) if c.character_id == character_id else c
+        for c in scene.characters
+    )
+    return dataclasses.replace(scene, characters=chars)
+
+
+def head_top(frame: CharacterFrame) -> Float:
+    """The skull tip of a posed character (world metres)."""
+    sk = frame.skeleton
+    j = sk.index("skullbase")
+    offset = sk.rest_point(body_sites()["skull_tip"].position_m) - sk.centers[j]
+    top: Float = frame.joint_positions[j] + frame.global_matrices[j] @ offset
+    return top
+
+
+def forward_kinematics(
+    skeleton: Skeleton, local_rotations: Float, root_translation: Float
+) -> tuple[Float, Float]:
+    """World rotation matrices (J, 3, 3) and joint centres (J, 3) of one frame: the result of
+    `Skeleton.global_transforms`, with 3×3 matrices (a few numpy calls per tree level)."""
+    local = quat.to_matrix(local_rotations)
+    offsets = skeleton.centers - skeleton.centers[np.maximum(skeleton.parents, 0)]
+    rot = np.empty_like(local)
+    pos = np.empty((len(skeleton), 3))
+    rot[0] = local[0]
+    pos[0] = skeleton.centers[0] + root_translation
+    for level in _levels(skeleton)[1:]:
+        parent = skeleton.parents[level]
+        rot[level] = rot[parent] @ local[level]
+        pos[level] = pos[parent] + np.einsum("jab,jb->ja", rot[parent], offsets[level])
+    return rot, pos
+
+
+def _levels(skeleton: Skeleton) -> list[NDArray[np.int64]]:
+    found = _LEVELS.get(id(skeleton))
+    if found is None or found[0] is not skeleton:
+        depth = np.zeros(len(skeleton), np.int64)
+        for j in range(1, len(skeleton)):
+            depth[j] = depth[skeleton.parents[j]] + 1
+        found = (skeleton, [np.flatnonzero(depth == d) for d in range(int(depth.max()) + 1)])
+        _LEVELS[id(skeleton)] = found
+    return found[1]
+
+
+_LEVELS: dict[int, tuple[Skeleton, list[NDArray[np.int64]]]] = {}
+
+
+def _moved(camera: CameraView, offset: tuple[float, float, float]) -> CameraView:
+    eye = tuple(float(a + b) for a, b in zip(camera.eye_m, offset, strict=True))
+    target = tuple(float(a + b) for a, b in zip(camera.target_m, offset, strict=True))
+    return dataclasses.replace(camera, eye_m=eye, target_m=target)  # type: ignore[arg-type]
+
+
+class SceneBuilder:
+    """Evaluates a project's scene at any time (build one per project state)."""
+
+    def __init__(self, evaluator: Evaluator, aspect: float = 16 / 9) -> None:
+        self.ev = evaluator
+        self.project: Project = evaluator.project
+        self.aspect = aspect
+        self._has_props = bool(self.project.props)
+        self._shots: dict[str, CameraView] = {}
+
+    def characters(self, t: float) -> tuple[CharacterFrame, ...]:
+        frames = []
+        viseme_set = self.project.settings.viseme_set
+        for index, cid in enumerate(self.ev.plans):
+            pose = self.ev.pose(cid, t)
+            rot, pos = forward_kinematics(
+                pose.skeleton, pose.rotations[0], pose.root_translation[0]
+            )
+            face = self.ev.face(cid, t)
+            params = face_parameters(face["viseme"], face["expression"], viseme_set)
+            frames.append(CharacterFrame(cid, pose.skeleton, rot, pos, params, index))
+        return tuple(frames)
+
+    def props(self, t: float) -> tuple[PropFrame, ...]:
+        if not self._has_props:
+            return ()
+        where = prop_transforms(self.ev, t)
+        return tuple(
+            PropFrame(p.id, p.kind, where[p.id].rotation, where[p.id].translation)
+            for p in self.project.props
+            if p.id in where
+        )
+
+    def camera(self, t: float, chars: tuple[CharacterFrame, ...]) -> tuple[CameraView, bool]:
+        """The director's shot at `t` (following its target's travel), else a full-body
+        framing of every character."""
+        track = next((k for k in self.project.tracks if k.kind is TrackKind.CAMERA), None)
+        ranges = self.ev.schedule.clip_ranges
+        playing = [
+            c for c in (track.clips if track else []) if c.id in ranges and ranges[c.id].contains(t)
+        ]
+        if playing:
+            clip = max(playing, key=lambda c: ranges[c.id].start_s)
+            target = getattr(clip.content, "target", "")
+            offset = (0.0, 0.0, 0.0)
+            for frame, c in zip(chars, self.project.characters, strict=False):
+                if frame.character_id == target:
+                    root = frame.joint_positions[0] - frame.skeleton.centers[0]
+                    offset = (float(root[0] - c.position[0]), 0.0, float(root[2] - c.position[2]))
+            shot = self._shots.get(clip.id)
+            if shot is None:  # the fitted shot depends only on the clip: cache it
+                shot = from_shot(shot_camera(self.project, clip, t))
+                self._shots[clip.id] = shot
+            return _moved(shot, offset), True
+        points = [np.zeros((1, 3))]
+        for frame in chars:
+            feet = frame.joint_positions.copy()
+            feet[:, 1] = 0.0
+            points += [frame.joint_positions, feet, head_top(frame)[None]]
+        if not chars:
+            points.append(np.array([[0.0, 1.7, 0.0]]))
+        return framing_camera(np.concatenate(points), self.aspect), False
+
+    def lights(self, t: float, camera: CameraView) -> tuple[LightFrame, ...]:
+        places = three_point_positions(camera.eye_m, camera.target_m)
+        ranges = self.ev.schedule.clip_ranges
+        directed: dict[LightRole, LightContent] = {}
+        for track in self.project.tracks:
+            if track.kind is not TrackKind.LIGHT:
+                continue
+            playing = [c for c in track.clips if c.id in ranges and ranges[c.id].contains(t)]
+            for clip in sorted(playing, key=lambda c: ranges[c.id].start_s):
+                if isinstance(clip.content, LightContent):
+                    directed[clip.content.role] = clip.content
+        out = []
+        for role, (color, intensity) in DEFAULT_LIGHTS.items():
+            light = directed.get(role)
+            if light is not None:
+                color, intensity = light.color, light.intensity
+            out.append(LightFrame(role, places[role], color, intensity))
+        return tuple(out)
+
+    def at(self, t: float) -> Scene:
+        chars = self.characters(t)
+        camera, directed = self.camera(t, chars)
+        return Scene(t, chars, self.props(t), self.lights(t, camera), camera, directed)

@@ -1,0 +1,1 @@
+"""Tests of the 3D preview: off-screen renders checked by their pixels."""
