@@ -11,21 +11,19 @@ import json
 import os
 import sys
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 from studio import __version__
-from studio.cli import engine_cmds
-from studio.core.errors import InputError, StudioError, UsageError
+from studio.cli import compose_cmd, engine_cmds, export_cmd, render_cmd
+from studio.core.errors import InputError, StudioError
 
 EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
 
-# Commands of SPEC.md whose capability has not landed yet, and what they wait for.
-PENDING = {
-    "compose": ("natural language to timeline", "the natural-language composer (issue 6)"),
-    "export": ("export VRML97 / X3D worlds", "the exports (issue 7)"),
-    "render": ("render one preview frame off screen", "the 3D preview (issue 9)"),
-}
+COMMANDS = (
+    "info", "validate", "compose", "add", "pose", "import", "speak", "direct", "export", "render",
+)  # fmt: skip
+"""The subcommands (SPEC.md's, plus `speak`); anything else is a project file to open."""
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
@@ -64,16 +62,6 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _pending(name: str) -> Callable[[argparse.Namespace], int]:
-    def run(args: argparse.Namespace) -> int:
-        what, waits_for = PENDING[name]
-        raise UsageError(
-            f"'studio {name}' ({what}) is not available yet: it arrives with {waits_for}"
-        )
-
-    return run
-
-
 def _subcommands() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="studio",
@@ -91,10 +79,14 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE.eml")
     p.set_defaults(run=_cmd_validate)
 
-    p = sub.add_parser("compose", help=PENDING["compose"][0])
-    p.add_argument("text")
+    p = sub.add_parser("compose", help="natural language to timeline")
+    p.add_argument("text", metavar="TEXT")
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
-    p.add_argument("--into", metavar="IN.eml")
+    p.add_argument("--into", metavar="IN.eml", help="append to this project")
+    p.add_argument("--at", type=float, metavar="SECONDS", help="start here, not at the end")
+    p.add_argument("--narrate", action="store_true", help="a narrator reads the story")
+    p.add_argument("--no-speech", action="store_true", help="do not synthesise or lip-sync")
+    p.set_defaults(run=compose_cmd.cmd_compose)
     p = sub.add_parser("pose", help="the evaluated pose of every character at a time")
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("--time", type=float, required=True, metavar="T", help="seconds")
@@ -140,17 +132,22 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml")
     p.set_defaults(run=engine_cmds.cmd_direct)
-    p = sub.add_parser("export", help=PENDING["export"][0])
+    p = sub.add_parser(
+        "export",
+        help="export the world: VRML97 (H-Anim), X3D, BML, MOHO lip-sync",
+        description="Writes the project as a VRML97 world with H-Anim 1.1 humanoids, and"
+        " optionally as X3D, BML 1.0 and a MOHO switch file; see docs/exports.md.",
+    )
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("--vrml", required=True, metavar="OUT.wrl")
     p.add_argument("--x3d", metavar="OUT.x3d")
-    p = sub.add_parser("render", help=PENDING["render"][0])
-    p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--time", type=float, required=True)
-    p.add_argument("-o", dest="out", required=True, metavar="OUT.png")
-    p.add_argument("--size", default="640x480", metavar="WxH")
-    for name in PENDING:
-        sub.choices[name].set_defaults(run=_pending(name))
+    p.add_argument("--bml", metavar="OUT.bml")
+    p.add_argument("--bml-target", default="generic", choices=("generic", "smartbody", "greta"))
+    p.add_argument("--dat", metavar="OUT.dat", help="MOHO switch file of a speaker's lip-sync")
+    p.add_argument("--character", metavar="ID", help="whose speech --dat exports (default: first)")
+    p.add_argument("--fps", type=float, default=30.0, help="samples per second (default 30)")
+    p.set_defaults(run=export_cmd.cmd_export)
+    render_cmd.add_parser(sub)
     return parser
 
 
@@ -158,9 +155,7 @@ def _gui_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="studio",
         description="Opens the studio on FILE, or on the bundled example project."
-        " Commands: "
-        + ", ".join(["info", "validate", "pose", "add", "import", "speak", "direct", *PENDING])
-        + " (studio COMMAND --help).",
+        " Commands: " + ", ".join(COMMANDS) + " (studio COMMAND --help).",
     )
     parser.add_argument("--version", action="version", version=f"studio {__version__}")
     parser.add_argument("file", nargs="?", metavar="FILE.eml")
@@ -174,8 +169,7 @@ def _open_studio(file: str | None) -> int:
 
 
 def _dispatch(argv: Sequence[str]) -> int:
-    commands = {"info", "validate", "pose", "add", "import", "speak", "direct", *PENDING}
-    if argv and argv[0] in commands:
+    if argv and argv[0] in COMMANDS:
         args = _subcommands().parse_args(argv)
         code: int = args.run(args)
         return code
