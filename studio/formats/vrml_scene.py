@@ -1,0 +1,291 @@
+"""The scene around the figures: speech and music as Sounds on the master clock, the director's
+camera as one Viewpoint and the three-point lights as PointLights, stepping at cuts and cues.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from studio import __version__
+from studio.director.cinematography import ShotCamera, frame_character, shot_target
+from studio.director.lighting import three_point_positions
+from studio.engine import quaternion as quat
+from studio.engine.evaluate import Evaluator
+from studio.formats.vrml_text import (
+    Writer,
+    num,
+    quoted,
+    rotation_text,
+    write_interpolator,
+    write_scalar,
+)
+from studio.formats.vrml_world import CUT_S, Float, LightWorld, SoundWorld, World, def_name, reduced
+from studio.model.content import CameraShotContent, LightContent, MusicContent, SpeechContent
+from studio.model.kinds import CameraAngle, LightRole, ShotDistance
+from studio.model.project import Character, Clip, Project
+
+SKY_COLOR = (0.2, 0.3, 0.5)
+"""The plain background, so a figure's pixels are easy to find."""
+
+
+def _audio_url(project_file: Path, audio: str, out_dir: Path) -> tuple[str, bool]:
+    source = (project_file.parent / audio).resolve()
+    return os.path.relpath(source, out_dir.resolve()).replace(os.sep, "/"), source.is_file()
+
+
+def sounds(
+    ev: Evaluator, project_file: Path, out_dir: Path, warnings: list[str]
+) -> list[SoundWorld]:
+    """Speech and music clips whose audio file is there, started at their clip's time."""
+    out = []
+    project = ev.project
+    for track, clip in project.clips():
+        span = ev.schedule.clip_ranges.get(clip.id)
+        if span is None:
+            continue
+        content = clip.content
+        if isinstance(content, SpeechContent):
+            where = (
+                project.character(track.character_id).position
+                if track.character_id
+                else (0.0, 0.0, 0.0)
+            )
+            if content.audio is None:
+                warnings.append(f"speech {clip.id}: no audio yet (run 'studio speak'), left silent")
+                continue
+            url, found = _audio_url(project_file, content.audio, out_dir)
+            kind, location = "speech", (where[0], where[1] + 1.6, where[2])
+        elif isinstance(content, MusicContent):
+            url, found = _music_url(content.piece, out_dir)
+            kind, location = "music", (0.0, 2.0, 0.0)
+        else:
+            continue
+        if not found:
+            warnings.append(
+                f"{kind} {clip.id}: audio file {url} is missing; the world plays without it"
+            )
+            continue
+        out.append(SoundWorld(def_name(clip.id), url, span.start_s, kind, location))
+    return out
+
+
+def _music_url(piece: str, out_dir: Path) -> tuple[str, bool]:
+    from studio.director.music import MusicLibrary
+
+    try:
+        found = MusicLibrary.catalogue().piece(piece)
+    except (KeyError, ValueError, OSError, LookupError):
+        return piece, False
+    path = Path(found.file).resolve()
+    return os.path.relpath(path, out_dir.resolve()).replace(os.sep, "/"), path.is_file()
+
+
+Shots = list[tuple[float, float, Clip]]
+
+
+def _shots(project: Project, ev: Evaluator) -> Shots:
+    spans = [(ev.schedule.clip_ranges.get(c.id), c) for c in project.track("camera").clips]
+    return sorted((r.start_s, r.end_s, c) for r, c in spans if r is not None)
+
+
+def _shot_at(shots: Shots, t: float) -> Clip | None:
+    """The latest-starting shot playing at `t`."""
+    best: Clip | None = None
+    for start, end, clip in shots:
+        if start <= t < end + 1e-9:
+            best = clip
+    return best
+
+
+def _camera_at(
+    project: Project, shots: Shots, t: float, travel: dict[str, Float], fps: float
+) -> ShotCamera:
+    """The director's camera at `t`, following its target's travel on the floor."""
+    clip = _shot_at(shots, t)
+    if clip is not None and isinstance(clip.content, CameraShotContent):
+        c = clip.content
+        character = shot_target(project, c.target)
+        shot, angle = c.shot, c.angle
+    elif project.characters:
+        character, shot, angle = project.characters[0], ShotDistance.MEDIUM, CameraAngle.EYE
+    else:
+        character, shot, angle = Character("scene", "scene"), ShotDistance.MEDIUM, CameraAngle.EYE
+    base = _framed(character, shot, angle)
+    offset = travel.get(character.id)
+    if offset is None:
+        return base
+    k = min(round(t * fps), len(offset) - 1)
+    d = offset[k] - np.asarray(character.position, np.float64)
+    d[1] = 0.0
+    return ShotCamera(
+        tuple(float(v) for v in np.asarray(base.position_m) + d),  # type: ignore[arg-type]
+        base.orientation,
+        tuple(float(v) for v in np.asarray(base.look_at_m) + d),  # type: ignore[arg-type]
+        base.field_of_view_rad,
+    )
+
+
+_FRAMED: dict[tuple[str, ShotDistance, CameraAngle], ShotCamera] = {}
+
+
+def _framed(character: Character, shot: ShotDistance, angle: CameraAngle) -> ShotCamera:
+    """The shot at the character's placement (fitting a shot is slow: once per shot kind)."""
+    key = (
+        f"{character.id}{character.position}{character.heading_deg}{character.scale}",
+        shot,
+        angle,
+    )
+    if key not in _FRAMED:
+        _FRAMED[key] = frame_character(character, shot, angle)
+    return _FRAMED[key]
+
+
+def _local_travel(character: Character, world_root: Float) -> tuple[float, float, float]:
+    heading = quat.from_axis_angle((0.0, 1.0, 0.0), np.radians(character.heading_deg))
+    d = np.asarray(world_root) - np.asarray(character.position, np.float64)
+    x, _, z = (float(v) for v in quat.rotate(quat.conjugate(heading), d))
+    return (x, 0.0, z)
+
+
+def _cut_times(
+    project: Project, ev: Evaluator, kinds: tuple[str, ...], duration_s: float
+) -> list[float]:
+    cuts = []
+    for kind in kinds:
+        for clip in project.track(kind).clips:
+            span = ev.schedule.clip_ranges.get(clip.id)
+            if span is not None:
+                cuts += [span.start_s, span.end_s]
+    return [t for t in cuts if 0.0 < t < duration_s]
+
+
+def _with_cuts(times: Float, cuts: list[float]) -> Float:
+    extra = [c - CUT_S for c in cuts] + cuts
+    return np.unique(np.concatenate([times, np.array(extra, np.float64)]))
+
+
+def _light_content(
+    project: Project, ev: Evaluator, role: LightRole, t: float
+) -> LightContent | None:
+    found, start = None, -np.inf
+    for clip in project.track("light").clips:
+        span = ev.schedule.clip_ranges.get(clip.id)
+        content = clip.content
+        if (
+            span is not None
+            and isinstance(content, LightContent)
+            and content.role is role
+            and span.start_s <= t < span.end_s
+            and span.start_s >= start
+        ):
+            found, start = content, span.start_s
+    return found
+
+
+def sample_scene(
+    world: World, ev: Evaluator, project: Project, times: Float, travel: dict[str, Float]
+) -> None:
+    """The camera and the three-point lights, sampled on `times` with steps at cues."""
+    t_cam = _with_cuts(times, _cut_times(project, ev, ("camera", "light"), world.duration_s))
+    # Travel was sampled on the frame grid: index it by frame.
+    shots = _shots(project, ev)
+    cams = [_camera_at(project, shots, float(t), travel, world.fps) for t in t_cam]
+    world.camera_position = reduced(t_cam, np.array([c.position_m for c in cams]))
+    orient = np.array([quat.normalize(np.array(c.orientation)) for c in cams])
+    world.camera_orientation = reduced(t_cam, orient, 5)
+    world.field_of_view_rad = cams[0].field_of_view_rad
+    if not project.track("light").clips:
+        return
+    for role in LightRole:
+        contents = [_light_content(project, ev, role, float(t)) for t in t_cam]
+        if not any(contents):
+            continue
+        places = [three_point_positions(c.position_m, c.look_at_m)[role] for c in cams]
+        colors = [c.color if c else (0.0, 0.0, 0.0) for c in contents]
+        levels = [[c.intensity if c else 0.0] for c in contents]
+        world.lights.append(
+            LightWorld(
+                role,
+                reduced(t_cam, np.array(places)),
+                reduced(t_cam, np.array(colors)),
+                reduced(t_cam, np.array(levels)),
+            )
+        )
+
+
+def write_scene(w: Writer, world: World) -> None:
+    """World info, navigation, background, the camera, the master clock, lights and sounds."""
+    w.line(
+        f'WorldInfo {{ title "{quoted(world.title)}" info [ "exported by studio {__version__}" ] }}'
+    )
+    w.line(
+        f'NavigationInfo {{ type [ "EXAMINE" "ANY" ] headlight {"FALSE" if world.lights else "TRUE"} }}'
+    )
+    w.line(f"Background {{ skyColor [ {num(SKY_COLOR)} ] }}")
+    w.open("DEF Camera Viewpoint {")
+    w.line(f"position {num(world.camera_position.first)}")
+    w.line(f"orientation {rotation_text(world.camera_orientation.first)}")
+    w.line(f"fieldOfView {num([world.field_of_view_rad])}")
+    w.line('description "director camera"')
+    w.close()
+    w.line("# The master clock: every track's keys are fractions of the project's duration.")
+    w.line(
+        f"DEF Clock TimeSensor {{ cycleInterval {num([world.duration_s])} loop FALSE startTime 0 }}"
+    )
+    for light in world.lights:
+        w.open(f"DEF {light.role.value}_light PointLight {{")
+        w.line(f"location {num(light.location.first)}")
+        w.line(f"color {num(light.color.first)}")
+        w.line(f"intensity {num(light.intensity.first)}")
+        w.line("radius 100")
+        w.close()
+    for s in world.sounds:
+        w.open(f"DEF {s.ident}_sound Sound {{")
+        w.line(f"location {num(s.location)}")
+        w.line("maxFront 40 maxBack 40")
+        w.line(
+            f'source DEF {s.ident}_audio AudioClip {{ url "{quoted(s.url)}" startTime {num([s.start_s])} }}'
+        )
+        w.close()
+
+
+def write_scene_animations(w: Writer, world: World, routes: list[str]) -> None:
+    """Interpolators of the camera's and the lights' animated fields, on the master clock."""
+    d = world.duration_s
+    if world.camera_position.animated:
+        write_interpolator(
+            w,
+            "Position",
+            "Camera_position",
+            world.camera_position,
+            d,
+            routes,
+            "Camera.set_position",
+        )
+    if world.camera_orientation.animated:
+        write_interpolator(
+            w,
+            "Orientation",
+            "Camera_orientation",
+            world.camera_orientation,
+            d,
+            routes,
+            "Camera.set_orientation",
+        )
+    for light in world.lights:
+        name = f"{light.role.value}_light"
+        if light.location.animated:
+            write_interpolator(
+                w, "Position", f"{name}_location", light.location, d, routes, f"{name}.set_location"
+            )
+        if light.color.animated:
+            write_interpolator(
+                w, "Color", f"{name}_color", light.color, d, routes, f"{name}.set_color"
+            )
+        if light.intensity.animated:
+            write_scalar(
+                w, f"{name}_intensity", light.intensity, d, routes, f"{name}.set_intensity"
+            )
