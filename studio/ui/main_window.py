@@ -1,8 +1,9 @@
-"""The studio's main window: one project shown as a tree, opened and saved as EML.
+"""The studio's main window: the session's project in docks (timeline, library, registration
+table, face sliders, director, composer, preview, history, project tree), menus and toolbar,
+opening and saving EML, autosave and recovery, imports off the GUI thread.
 
-The window only wires things together: reading and writing go through studio.formats.eml, times
-come from studio.model.schedule, and the project itself is never changed here. Every dialog goes
-through a small method (`_show_error`, `_ask_open_path`, ...) so tests can answer it.
+The window only wires things together: edits go through the session as commands. Every dialog
+goes through a small method (`_show_error`, `_ask_open_path`, ...) so tests can answer it.
 """
 
 from __future__ import annotations
@@ -10,20 +11,42 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QUndoStack
-from PySide6.QtWidgets import QFileDialog, QLabel, QMainWindow, QMessageBox, QWidget
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QFileDialog,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QProgressBar,
+    QPushButton,
+    QUndoView,
+    QWidget,
+)
 
 from studio import __version__
-from studio.core.errors import InputError
-from studio.formats import eml
+from studio.edit import Change
+from studio.engine.library import MotionLibrary
 from studio.model.project import Project
-from studio.model.schedule import Schedule, resolve
+from studio.model.schedule import Schedule
 from studio.model.summary import summarize
+from studio.timeline.view import TimelineView
+from studio.ui.app import APP_NAME, FileActions, settings
+from studio.ui.composer_box import ComposerBox
+from studio.ui.director_panel import DirectorPanel
+from studio.ui.face_sliders import FaceSliders
+from studio.ui.library_dock import LibraryPanel
+from studio.ui.preview_dock import PreviewPanel
 from studio.ui.project_tree import ProjectTree, plural
+from studio.ui.registration_table import RegistrationPanel
+from studio.ui.session import BackgroundJob, Session
+from studio.ui.shortcuts import Transport, install_transport_keys
 
-APP_NAME = "Studio"
 EML_FILTER = "EML projects (*.eml)"
+MOTION_FILTER = "Motion files (*.bvh *.wrl *.wrl.gz *.x3d)"
 STATUS_MESSAGE_MS = 4000
+AUTOSAVE_MS = 60_000
 
 
 def window_title(project: Project) -> str:
@@ -39,8 +62,8 @@ def status_text(project: Project, schedule: Schedule) -> str:
     )
 
 
-class MainWindow(QMainWindow):
-    """The studio window on one project (and the file it came from, if any)."""
+class MainWindow(FileActions, QMainWindow):
+    """The studio window on one session (a project and the file it came from, if any)."""
 
     def __init__(
         self,
@@ -48,166 +71,285 @@ class MainWindow(QMainWindow):
         path: Path | None = None,
         warnings: Sequence[str] = (),
         parent: QWidget | None = None,
+        library: MotionLibrary | None = None,
     ) -> None:
         super().__init__(parent)
         self.setObjectName("mainWindow")
-        self._project = project
-        self._path = path
-        self._schedule = resolve(project)
+        self.resize(1280, 800)
+        self.session = Session(project, path, library, self)
         self._load_warnings = list(warnings)
-        # Edits arrive with the session; the stack already drives the "modified" mark.
-        self.undo_stack = QUndoStack(self)
+        self.job: BackgroundJob | None = None
+        self.undo_stack = self.session.stack
         self.undo_stack.cleanChanged.connect(self._on_clean_changed)
-
-        self.tree = ProjectTree(project, self._schedule, self)
-        self.setCentralWidget(self.tree)
-        self._summary_label = QLabel(self)
-        self._summary_label.setObjectName("summaryLabel")
-        self._warnings_label = QLabel(self)
-        self._warnings_label.setObjectName("warningsLabel")
-        # Permanent, so "Opened …" and menu hints in the status bar never hide the counts.
-        self.statusBar().addPermanentWidget(self._summary_label)
-        self.statusBar().addPermanentWidget(self._warnings_label)
+        self.transport = Transport(self.session, self)
+        self._make_docks()
+        self._make_status_bar()
         self._make_actions()
         self._make_menus()
-        self.resize(960, 600)
+        install_transport_keys(self, self.transport)
+        self._connect()
+        self.autosave_timer = QTimer(self)
+        self.autosave_timer.setInterval(AUTOSAVE_MS)
+        self.autosave_timer.timeout.connect(self.autosave)
+        self.autosave_timer.start()
+        self._restore_layout()
         self._refresh()
 
     # -- what is open --------------------------------------------------------------------
     @property
     def project(self) -> Project:
-        return self._project
+        return self.session.project
 
     @property
     def path(self) -> Path | None:
-        return self._path
+        return self.session.path
 
     @property
     def warnings(self) -> list[str]:
         """The load's warnings and the schedule's, as `studio info` lists them."""
-        info = summarize(self._project, self._schedule, self._load_warnings)
+        info = summarize(self.project, self.session.schedule, self._load_warnings)
         texts: list[str] = info["warnings"]
         return texts
 
+    # -- docks ---------------------------------------------------------------------------
+    def _dock(self, name: str, title: str, widget: QWidget, area: Qt.DockWidgetArea) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)
+        dock.setWidget(widget)
+        dock.setToolTip(title)
+        self.addDockWidget(area, dock)
+        self.docks[name] = dock
+        return dock
+
+    def _make_docks(self) -> None:
+        s, area = self.session, Qt.DockWidgetArea
+        self.docks: dict[str, QDockWidget] = {}
+        self.setDockNestingEnabled(True)
+        self.timeline = TimelineView(s, self)
+        self.tree = ProjectTree(s.project, s.schedule, self)
+        self.library = LibraryPanel(s, self)
+        self.registration = RegistrationPanel(s, self)
+        self.face = FaceSliders(s, self)
+        self.director = DirectorPanel(s, self)
+        self.composer = ComposerBox(s, self)
+        self.preview = PreviewPanel(s, self)
+        self.history = QUndoView(s.stack, self)
+        self.history.setEmptyLabel("Opened")
+        self.history.setToolTip("Every edit; click one to go back to it")
+        self._dock("composer", "Composer", self.composer, area.TopDockWidgetArea)
+        self._dock("library", "Library", self.library, area.LeftDockWidgetArea)
+        project_dock = self._dock("project", "Project", self.tree, area.LeftDockWidgetArea)
+        self._dock("preview", "Preview", self.preview, area.RightDockWidgetArea)
+        face = self._dock("faceSliders", "Face", self.face, area.RightDockWidgetArea)
+        director = self._dock("director", "Director", self.director, area.RightDockWidgetArea)
+        self._dock("timeline", "Timeline", self.timeline, area.BottomDockWidgetArea)
+        reg = self._dock(
+            "registrationTable", "Registration", self.registration, area.BottomDockWidgetArea
+        )
+        history = self._dock("history", "History", self.history, area.LeftDockWidgetArea)
+        self.tabifyDockWidget(face, director)
+        self.tabifyDockWidget(self.docks["timeline"], reg)
+        self.tabifyDockWidget(project_dock, history)
+        self.resizeDocks(
+            [self.docks["composer"], self.docks["timeline"]], [90, 420], Qt.Orientation.Vertical
+        )
+        self.resizeDocks([self.docks["library"], face], [300, 380], Qt.Orientation.Horizontal)
+        self.docks["timeline"].raise_()
+        face.raise_()
+        self.library.raise_()
+
+    def _make_status_bar(self) -> None:
+        self._summary_label = QLabel(self)
+        self._summary_label.setObjectName("summaryLabel")
+        self._warnings_label = QLabel(self)
+        self._warnings_label.setObjectName("warningsLabel")
+        self._time_label = QLabel(self)
+        self._time_label.setObjectName("playheadLabel")
+        self._time_label.setToolTip("The playhead's time")
+        self.progress = QProgressBar(self)
+        self.progress.setObjectName("progress")
+        self.progress.setRange(0, 0)
+        self.progress.setToolTip("Work running in the background")
+        self.cancel_button = QPushButton("Cancel", self)
+        self.cancel_button.setToolTip("Stop the work in the background; nothing is changed")
+        self.cancel_button.clicked.connect(self.cancel_job)
+        bar = self.statusBar()
+        for w in (self.progress, self.cancel_button, self._time_label):
+            bar.addPermanentWidget(w)
+        # Permanent, so "Opened …" and menu hints in the status bar never hide the counts.
+        bar.addPermanentWidget(self._summary_label)
+        bar.addPermanentWidget(self._warnings_label)
+        self.progress.hide()
+        self.cancel_button.hide()
+
+    def _connect(self) -> None:
+        s = self.session
+        s.changed.connect(self._on_changed)
+        s.reset.connect(self._on_reset)
+        s.refused.connect(self.say)
+        s.playhead_changed.connect(self._on_playhead)
+        self.timeline.playheadMoved.connect(s.set_playhead)
+        self.timeline.message.connect(self.say)
+        self.timeline.selectionChanged.connect(s.select)
+        self.timeline.filesDropped.connect(lambda paths: [self.import_file(p) for p in paths])
+
     # -- actions and menus ---------------------------------------------------------------
-    def _action(self, text: str, shortcut: str, tip: str) -> QAction:
+    def _action(self, text: str, shortcut: str | QKeySequence.StandardKey, tip: str) -> QAction:
         action = QAction(text, self)
         action.setShortcut(QKeySequence(shortcut))
-        action.setToolTip(f"{tip} ({shortcut})" if shortcut else tip)
+        keys = action.shortcut().toString()
+        action.setToolTip(f"{tip} ({keys})" if keys else tip)
         action.setStatusTip(tip)
         self.addAction(action)
         return action
 
     def _make_actions(self) -> None:
-        self.open_action = self._action("&Open…", "Ctrl+O", "Open an EML project")
-        self.save_action = self._action("&Save", "Ctrl+S", "Save the project to its file")
-        self.save_as_action = self._action(
-            "Save &As…", "Ctrl+Shift+S", "Save the project to a new EML file"
+        a = self._action
+        self.new_action = a("&New", "Ctrl+N", "Start an empty project")
+        self.open_action = a("&Open…", "Ctrl+O", "Open an EML project")
+        self.save_action = a("&Save", "Ctrl+S", "Save the project to its file")
+        self.save_as_action = a("Save &As…", "Ctrl+Shift+S", "Save the project to a new EML file")
+        self.import_action = a(
+            "&Import Animation…", "Ctrl+I", "Import a BVH, VRML or X3D animation"
         )
-        self.quit_action = self._action("&Quit", "Ctrl+Q", "Close the studio")
-        self.about_action = self._action("&About Studio", "", "What this program is")
-        self.open_action.triggered.connect(self._on_open)
-        self.save_action.triggered.connect(self.save)
-        self.save_as_action.triggered.connect(self.save_as)
-        self.quit_action.triggered.connect(self.close)
-        self.about_action.triggered.connect(self._show_about)
+        self.export_action = a("&Export…", "Ctrl+E", "Export the world (VRML97, X3D)")
+        self.quit_action = a("&Quit", "Ctrl+Q", "Close the studio")
+        self.undo_action = a("&Undo", "Ctrl+Z", "Take back the last edit")
+        self.redo_action = a("&Redo", "Ctrl+Shift+Z", "Make the edit taken back again")
+        self.delete_action = a(
+            "&Delete Clips", "", "Remove the selected clips (Delete in the timeline)"
+        )
+        self.fit_action = a("Zoom to &Fit", "Ctrl+0", "Show the whole project in the timeline")
+        self.prefs_action = a("&Preferences…", "", "Ruler units and autosave")
+        self.keys_action = a("&Keys and Mouse", "F1", "What each key and mouse gesture does")
+        self.about_action = a("&About Studio", "", "What this program is")
+        self.undo_action.triggered.connect(self.undo_stack.undo)
+        self.redo_action.triggered.connect(self.undo_stack.redo)
+        self.undo_stack.canUndoChanged.connect(self.undo_action.setEnabled)
+        self.undo_stack.canRedoChanged.connect(self.redo_action.setEnabled)
+        self.undo_action.setEnabled(False)
+        self.redo_action.setEnabled(False)
+        for action, slot in [
+            (self.new_action, self.new_project),
+            (self.open_action, self._on_open),
+            (self.save_action, self.save),
+            (self.save_as_action, self.save_as),
+            (self.import_action, self._on_import),
+            (self.export_action, self._on_export),
+            (self.quit_action, self.close),
+            (self.delete_action, self.timeline.delete_selection),
+            (self.fit_action, self.timeline.zoom_to_fit),
+            (self.prefs_action, self._show_preferences),
+            (self.keys_action, self._show_keys),
+            (self.about_action, self._show_about),
+        ]:
+            action.triggered.connect(slot)
 
     def _make_menus(self) -> None:
-        file_menu = self.menuBar().addMenu("&File")
-        file_menu.setToolTipsVisible(True)
-        file_menu.addActions([self.open_action, self.save_action, self.save_as_action])
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        self.recent_menu = file_menu.addMenu("Open &Recent")
+        self.recent_menu.setToolTipsVisible(True)
+        self.recent_menu.aboutToShow.connect(self._fill_recent)
+        file_menu.insertAction(self.recent_menu.menuAction(), self.open_action)
+        file_menu.insertAction(self.open_action, self.new_action)
+        file_menu.addActions([self.save_action, self.save_as_action])
+        file_menu.addSeparator()
+        file_menu.addActions([self.import_action, self.export_action])
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
-        help_menu = self.menuBar().addMenu("&Help")
-        help_menu.setToolTipsVisible(True)
-        help_menu.addAction(self.about_action)
-
-    # -- opening and saving --------------------------------------------------------------
-    def open_path(self, path: Path) -> bool:
-        """Show the project in `path`; on failure say why and keep what was open."""
-        try:
-            result = eml.read(path)
-        except InputError as e:
-            self._show_error(f"Cannot open {path.name}", "\n".join(e.lines()))
-            return False
-        except OSError as e:
-            self._show_error(f"Cannot open {path.name}", f"{path}: {e.strerror or e}")
-            return False
-        self._project = result.project
-        self._path = path
-        self._schedule = resolve(result.project)
-        self._load_warnings = [p.format() for p in eml.warnings_of(result)]
-        self.undo_stack.clear()
-        self.tree.show_project(self._project, self._schedule)
-        self._refresh()
-        self.statusBar().showMessage(f"Opened {path}", STATUS_MESSAGE_MS)
-        return True
-
-    def save(self) -> bool:
-        """Save to the project's file, or ask for one if it has none yet."""
-        if self._path is None:
-            return self.save_as()
-        return self.save_to(self._path)
-
-    def save_as(self) -> bool:
-        target = self._ask_save_path()
-        return self.save_to(target) if target is not None else False
-
-    def save_to(self, path: Path) -> bool:
-        """Write the project as EML; on failure the file on disk is as it was (atomic save)."""
-        try:
-            eml.write(self._project, path)
-        except OSError as e:
-            self._show_error(
-                f"Cannot save {path.name}",
-                f"{path}: {e.strerror or e}\nThe file on disk has not been changed.",
-            )
-            return False
-        self._path = path
-        self.undo_stack.setClean()
-        self._refresh()
-        self.statusBar().showMessage(f"Saved {path}", STATUS_MESSAGE_MS)
-        return True
-
-    def _on_open(self) -> None:
-        if not self._may_discard_changes():
-            return
-        path = self._ask_open_path()
-        if path is not None:
-            self.open_path(path)
-
-    def _may_discard_changes(self) -> bool:
-        """True when nothing unsaved would be lost, after asking the user if needed."""
-        if not self.isWindowModified():
-            return True
-        answer = self._ask_unsaved()
-        if answer == QMessageBox.StandardButton.Save:
-            return self.save()
-        return answer == QMessageBox.StandardButton.Discard
-
-    def closeEvent(self, event: QCloseEvent) -> None:
-        if self._may_discard_changes():
-            event.accept()
-        else:
-            event.ignore()
+        edit_menu = bar.addMenu("&Edit")
+        edit_menu.addActions([self.undo_action, self.redo_action, self.delete_action])
+        edit_menu.addSeparator()
+        edit_menu.addAction(self.prefs_action)
+        view_menu = bar.addMenu("&View")
+        view_menu.addAction(self.fit_action)
+        view_menu.addSeparator()
+        for dock in self.docks.values():
+            view_menu.addAction(dock.toggleViewAction())
+        help_menu = bar.addMenu("&Help")
+        help_menu.addActions([self.keys_action, self.about_action])
+        for menu in (file_menu, edit_menu, view_menu, help_menu):
+            menu.setToolTipsVisible(True)
+        toolbar = self.addToolBar("Main")
+        toolbar.setObjectName("mainToolBar")
+        toolbar.addActions([self.new_action, self.open_action, self.save_action])
+        toolbar.addSeparator()
+        toolbar.addActions([self.undo_action, self.redo_action])
+        toolbar.addSeparator()
+        toolbar.addActions([self.import_action, self.export_action, self.fit_action])
 
     # -- showing state -------------------------------------------------------------------
+    def say(self, text: str) -> None:
+        if text:
+            self.statusBar().showMessage(text, STATUS_MESSAGE_MS)
+
     def _on_clean_changed(self, clean: bool) -> None:
         self.setWindowModified(not clean)
 
+    def _on_changed(self, change: Change) -> None:
+        self.timeline.rebuild()
+        self.tree.show_project(self.project, self.session.schedule)
+        if change.head:
+            self.setWindowTitle(window_title(self.project))
+        self._refresh_status()
+
+    def _on_reset(self) -> None:
+        self.timeline.rebuild()
+        self.timeline.zoom_to_fit()
+        self.timeline.select([])
+        self.tree.show_project(self.project, self.session.schedule)
+        self._refresh()
+
+    def _on_playhead(self, t: float) -> None:
+        self.timeline.set_playhead(t)
+        self._time_label.setText(f"{t:.2f} s")
+
     def _refresh(self) -> None:
-        self.setWindowTitle(window_title(self._project))
-        self.setWindowFilePath(str(self._path) if self._path else "")
+        self.setWindowTitle(window_title(self.project))
+        self.setWindowFilePath(str(self.path) if self.path else "")
         self.setWindowModified(not self.undo_stack.isClean())
-        self._summary_label.setText(status_text(self._project, self._schedule))
+        self._refresh_status()
+
+    def _refresh_status(self) -> None:
+        self._summary_label.setText(status_text(self.project, self.session.schedule))
         warnings = self.warnings
         self._warnings_label.setVisible(bool(warnings))
         self._warnings_label.setText(f"⚠ {plural(len(warnings), 'warning')}")
         self._warnings_label.setToolTip("\n".join(warnings))
+        self._time_label.setText(f"{self.session.playhead_s:.2f} s")
+
+    # -- layout between runs -------------------------------------------------------------
+    def _restore_layout(self) -> None:
+        stored = settings()
+        geometry, state = stored.value("window/geometry"), stored.value("window/state")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        if state is not None:
+            self.restoreState(state)
+        self.timeline.time_axis.frame_rate = (
+            self.project.settings.frame_rate if stored.value("ruler/frames", False, bool) else None
+        )
+
+    def save_layout(self) -> None:
+        stored = settings()
+        stored.setValue("window/geometry", self.saveGeometry())
+        stored.setValue("window/state", self.saveState())
+        stored.sync()
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        if self._may_discard_changes():
+            self.cancel_job()
+            self.save_layout()
+            self.autosave_timer.stop()
+            self.discard_autosave()
+            event.accept()
+        else:
+            event.ignore()
 
     # -- dialogs (overridden in tests) ---------------------------------------------------
     def _start_folder(self) -> str:
-        return str(self._path.parent) if self._path else str(Path.cwd())
+        return str(self.path.parent) if self.path else str(Path.cwd())
 
     def _ask_open_path(self) -> Path | None:
         name, _ = QFileDialog.getOpenFileName(
@@ -215,8 +357,19 @@ class MainWindow(QMainWindow):
         )
         return Path(name) if name else None
 
+    def _ask_import_path(self) -> Path | None:
+        name, _ = QFileDialog.getOpenFileName(
+            self, "Import animation", self._start_folder(), MOTION_FILTER
+        )
+        return Path(name) if name else None
+
+    def _ask_export_path(self) -> Path | None:
+        start = str(self.path.with_suffix(".wrl")) if self.path else self._start_folder()
+        name, _ = QFileDialog.getSaveFileName(self, "Export world", start, "VRML97 worlds (*.wrl)")
+        return Path(name) if name else None
+
     def _ask_save_path(self) -> Path | None:
-        start = str(self._path) if self._path else self._start_folder()
+        start = str(self.path) if self.path else self._start_folder()
         name, _ = QFileDialog.getSaveFileName(self, "Save project as", start, EML_FILTER)
         if not name:
             return None
@@ -232,10 +385,19 @@ class MainWindow(QMainWindow):
         return QMessageBox.question(
             self,
             "Unsaved changes",
-            f"Save the changes to {self._project.title}?",
+            f"Save the changes to {self.project.title}?",
             buttons,
             QMessageBox.StandardButton.Save,
         )
+
+    def _ask_recover(self, path: Path, autosave: Path) -> bool:
+        answer = QMessageBox.question(
+            self,
+            "Recover unsaved work?",
+            f"{autosave.name} is newer than {path.name}: the studio may have stopped before"
+            " saving. Open the recovered work instead? (It is not saved until you save it.)",
+        )
+        return answer == QMessageBox.StandardButton.Yes
 
     def _show_error(self, title: str, text: str) -> None:
         QMessageBox.critical(self, title, text)
@@ -247,3 +409,41 @@ class MainWindow(QMainWindow):
             f"{APP_NAME} {__version__}\n\nAn authoring studio for virtual-human animation:"
             " EML projects with speech, gesture, expression, camera, lights and music.",
         )
+
+    def _show_keys(self) -> None:
+        from studio.ui.shortcuts import KEYS
+
+        lines = [f"{k}\t{v}" for k, v in KEYS.items()]
+        lines += [
+            "Ctrl+Z / Ctrl+Shift+Z\tundo / redo",
+            "Delete\tremove the selected clips",
+            "Drag a clip\tmove it (related clips follow); its edges trim",
+            "Shift+drag an end\tchange the loop count",
+            "Wheel\tzoom the timeline",
+        ]
+        QMessageBox.information(self, "Keys and mouse", "\n".join(lines))
+
+    def _show_preferences(self) -> None:
+        stored = settings()
+        frames = not stored.value("ruler/frames", False, bool)
+        answer = QMessageBox.question(
+            self,
+            "Preferences",
+            f"Show the timeline ruler in {'frames' if frames else 'seconds'}?",
+        )
+        if answer == QMessageBox.StandardButton.Yes:
+            stored.setValue("ruler/frames", frames)
+            self.timeline.time_axis.frame_rate = (
+                self.project.settings.frame_rate if frames else None
+            )
+            self.timeline.time_axis.picture = None
+            self.timeline.time_axis.update()
+
+    def _may_discard_changes(self) -> bool:
+        """True when nothing unsaved would be lost, after asking the user if needed."""
+        if not self.isWindowModified():
+            return True
+        answer = self._ask_unsaved()
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        return answer == QMessageBox.StandardButton.Discard

@@ -1,0 +1,190 @@
+"""Timeline benchmark (`python -m benchmarks.timeline`): 10,000 clips on 40 lanes.
+
+Full repaint of the view and each update while dragging a clip (goal < 16 ms each), and the
+main window's appearance time from launch (goal < 1.5 s), each beside a baseline measured in
+the same run: a naive QGraphicsScene with one rect and one text item per clip, and a bare
+QMainWindow started the same way.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+
+from PySide6.QtCore import QRectF
+from PySide6.QtGui import QImage, QPainter
+from PySide6.QtWidgets import QApplication, QGraphicsScene, QGraphicsView
+
+from studio.core.time import TimeExpr
+from studio.model.content import AnimationContent
+from studio.model.project import Character, Clip, Project, character_tracks
+
+N_CLIPS, N_CHARACTERS = 10_000, 4  # 4 characters x 10 tracks = 40 lanes (+ headers, scene)
+SIZE = (1600, 900)
+GOAL_MS, LAUNCH_GOAL_S = 16.0, 1.5
+
+
+def big_project() -> Project:
+    p = Project(title="Benchmark")
+    for i in range(N_CHARACTERS):
+        p.insert_character(i, Character(f"ch{i}", f"Character {i}"), character_tracks(f"ch{i}"))
+    lanes = [t for t in p.tracks if not t.kind.holds_keys][:40]
+    per_lane = N_CLIPS // len(lanes) + 1
+    n = 0
+    for lane_index, track in enumerate(lanes):
+        for k in range(per_lane):
+            if n >= N_CLIPS or track.kind.value not in (
+                "body",
+                "gesture",
+                "camera",
+                "light",
+                "music",
+            ):
+                break
+            content = AnimationContent("walk") if track.kind.value == "body" else None
+            if content is None:
+                continue
+            track.clips.append(Clip(f"c{n}", TimeExpr.at(k * 1.0 + lane_index * 0.1), content, 0.8))
+            n += 1
+    # Fill the rest onto body lanes so the count is exact.
+    body = [t for t in p.tracks if t.kind.value == "body"]
+    while n < N_CLIPS:
+        t = body[n % len(body)]
+        t.clips.append(
+            Clip(f"c{n}", TimeExpr.at(len(t.clips) * 1.0), AnimationContent("walk"), 0.8)
+        )
+        n += 1
+    return p
+
+
+def timed(fn: Callable[[], object], repeat: int = 7) -> float:
+    """Median milliseconds."""
+    samples = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        samples.append((time.perf_counter() - t0) * 1000)
+    return statistics.median(samples)
+
+
+def render(view: QGraphicsView) -> None:
+    image = QImage(*SIZE, QImage.Format.Format_ARGB32_Premultiplied)
+    painter = QPainter(image)
+    view.render(painter)
+    painter.end()
+
+
+def naive_view(project: Project) -> tuple[QGraphicsView, Callable[[float], None]]:
+    scene = QGraphicsScene()
+    scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
+    items = []
+    for row, track in enumerate(project.tracks):
+        for clip in track.clips:
+            x = float(clip.start.offset_s) * 50
+            items.append(scene.addRect(QRectF(x, row * 20, (clip.duration_s or 1) * 50, 16)))
+            scene.addSimpleText(clip.name).setPos(x, row * 20)
+    view = QGraphicsView(scene)
+    view.keep = scene  # type: ignore[attr-defined]  # the view does not own its scene
+    view.resize(*SIZE)
+    view.fitInView(scene.itemsBoundingRect())
+    view.show()
+
+    def drag(dx: float) -> None:
+        items[0].setPos(dx * 50, 0)
+        QApplication.processEvents()
+
+    return view, drag
+
+
+def main() -> int:
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    from studio.timeline.view import TimelineView
+    from studio.ui.session import Session
+
+    project = big_project()
+    session = Session(project)
+    t0 = time.perf_counter()
+    view = TimelineView(session)
+    build_ms = (time.perf_counter() - t0) * 1000
+    view.resize(*SIZE)
+    view.show()
+    app.processEvents()
+    n_lanes = sum(1 for lane in view.lanes if lane.track_id)
+    repaint = timed(lambda: render(view))
+    clip = project.tracks[0].clips[len(project.tracks[0].clips) // 2].id
+    view.start_drag(clip, "move")
+    step = iter(range(10_000))
+
+    def drag_update() -> None:
+        view.update_drag(0.01 * next(step))
+        app.processEvents()
+
+    drag_ms = timed(drag_update, 30)
+    t0 = time.perf_counter()
+    view.finish_drag()
+    release_ms = (time.perf_counter() - t0) * 1000
+    naive, naive_drag = naive_view(project)
+    app.processEvents()
+    naive_repaint = timed(lambda: render(naive), 3)
+    naive_step = iter(range(10_000))
+    naive_drag_ms = timed(lambda: naive_drag(0.01 * next(naive_step)), 10)
+    launch, bare = launch_time(studio=True), launch_time(studio=False)
+    print(
+        f"timeline: {N_CLIPS} clips on {n_lanes} track lanes ({len(view.lanes)} rows), {SIZE[0]}x{SIZE[1]}"
+    )
+    print(f"  build {build_ms:.0f} ms; release (solve_move + push + rebuild) {release_ms:.0f} ms")
+    print(
+        f"  full repaint      {repaint:7.2f} ms  (naive scene {naive_repaint:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
+    )
+    print(
+        f"  drag update       {drag_ms:7.2f} ms  (naive scene {naive_drag_ms:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
+    )
+    print(
+        f"  window appears in {launch:7.2f} s   (bare QMainWindow {bare:5.2f} s)  goal < {LAUNCH_GOAL_S} s"
+    )
+    ok = repaint < GOAL_MS and drag_ms < GOAL_MS and launch < LAUNCH_GOAL_S
+    print("  all goals met" if ok else "  GOAL MISSED")
+    return 0
+
+
+LAUNCH = """
+import os, sys, tempfile, time
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QApplication, QMainWindow
+app = QApplication(sys.argv[:1])
+QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, tempfile.mkdtemp())
+if {studio}:
+    from studio.ui.app import start_window
+    w = start_window(None)
+else:
+    w = QMainWindow(); w.show()
+app.processEvents()
+w.grab()
+print("shown", flush=True)
+"""
+
+
+def launch_time(studio: bool) -> float:
+    """Seconds from starting a Python process until its window has been painted."""
+    t0 = time.perf_counter()
+    out = subprocess.run(
+        [sys.executable, "-c", LAUNCH.format(studio=studio)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "shown" in out.stdout, out.stderr
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

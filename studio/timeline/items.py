@@ -1,0 +1,329 @@
+"""The timeline's graphics items, in data coordinates (x: project seconds, y: lane rows).
+
+`LaneItem` paints one lane's clips (as named blocks, loops as repeats, speech words) or key
+curves, culled to the exposed rectangle and merged below a pixel, so that 10,000 clips repaint
+in a frame. Items never change the model: they report presses, drags and releases by signal, and
+the view turns a release into one command.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pyqtgraph as pg
+from PySide6.QtCore import QLineF, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPalette, QPen, QTransform
+from PySide6.QtWidgets import QApplication, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
+
+from studio.timeline.lanes import ClipSpan, LaneContent
+
+LANE_FILL = 0.8
+"""The share of a lane's height a clip block covers."""
+EDGE_PX = 5.0
+"""How near (in pixels) to a clip's edge a press grabs the edge instead of the clip."""
+TEXT_MIN_PX = 28.0
+CONFLICT = QColor(220, 40, 40)
+CURVE_COLOURS = [QColor(c) for c in ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4")]
+
+
+def palette_colour(role: QPalette.ColorRole, alpha: int = 255) -> QColor:
+    c = QColor(QApplication.palette().color(role))
+    c.setAlpha(alpha)
+    return c
+
+
+def cosmetic_pen(
+    colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine
+) -> QPen:
+    pen = QPen(colour, width, style)
+    pen.setCosmetic(True)
+    return pen
+
+
+class _Pixels:
+    """Data -> pixel mapping of a painter with no rotation."""
+
+    def __init__(self, t: QTransform) -> None:
+        self.sx, self.dx, self.sy, self.dy = t.m11(), t.dx(), t.m22(), t.dy()
+
+    def x(self, time_s: float) -> float:
+        return time_s * self.sx + self.dx
+
+    def y(self, row: float) -> float:
+        return row * self.sy + self.dy
+
+
+class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
+    """One lane: its clips or key curves. Signals carry the clip id and where it was grabbed."""
+
+    sigPressed = Signal(object, str, object)  # lane item, clip id, modifiers
+    sigDragStarted = Signal(object, str, str)  # lane item, clip id, "move" | "start" | "end"
+    sigDragged = Signal(float)  # seconds from the press
+    sigDragFinished = Signal()
+    sigEmptyClicked = Signal()
+
+    def __init__(self, row: int, content: LaneContent, is_header: bool = False) -> None:
+        super().__init__()
+        self.row, self.content, self.is_header = row, content, is_header
+        self.selected: frozenset[str] = frozenset()
+        self.conflicts: dict[str, str] = {}
+        self._drag_start_x = 0.0
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
+        self.setAcceptHoverEvents(True)
+
+    def set_content(self, content: LaneContent) -> None:
+        self.prepareGeometryChange()
+        self.content = content
+        self.update()
+
+    def boundingRect(self) -> QRectF:
+        # Wide enough to take presses and drops anywhere in the lane.
+        return QRectF(-1e6, self.row, 2e6, 1.0)
+
+    def dataBounds(self, axis: int, frac: float = 1.0, orthoRange: Any = None) -> Any:
+        if axis == 1:
+            return (self.row, self.row + 1)
+        spans = self.content.spans
+        return (spans[0].start_s, self.content.max_end[-1]) if spans else None
+
+    # -- painting ----------------------------------------------------------------------
+    def paint(
+        self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
+    ) -> None:
+        exposed = option.exposedRect
+        px = _Pixels(p.transform())
+        p.save()
+        p.resetTransform()
+        top = px.y(self.row + (1 - LANE_FILL) / 2)
+        bottom = px.y(self.row + (1 + LANE_FILL) / 2)
+        y0, h = min(top, bottom), abs(bottom - top)
+        if self.row % 2:
+            band = palette_colour(QPalette.ColorRole.AlternateBase, 120)
+            p.fillRect(
+                QRectF(
+                    px.x(exposed.left()),
+                    min(px.y(self.row), px.y(self.row + 1)),
+                    exposed.width() * px.sx,
+                    abs(px.sy),
+                ),
+                band,
+            )
+        self._paint_spans(p, px, exposed.left(), exposed.right(), y0, h)
+        if self.content.curves:
+            self._paint_curves(p, px, exposed.left(), exposed.right())
+        p.restore()
+
+    def _paint_spans(
+        self, p: QPainter, px: _Pixels, t0: float, t1: float, y0: float, h: float
+    ) -> None:
+        # Batched: one drawRects per style, text only where a block is wide enough to read.
+        plain: list[QRectF] = []
+        chosen: list[QRectF] = []
+        red: list[QRectF] = []
+        wide: list[tuple[ClipSpan, QRectF]] = []
+        dense_end = float("-inf")
+        for i in self.content.visible(t0, t1):
+            s = self.content.spans[i]
+            x0, x1 = px.x(s.start_s), px.x(s.end_s)
+            if x1 - x0 < 2.0:
+                # Below two pixels a clip is a mark: one column for all that fall on it.
+                if x0 >= dense_end:
+                    plain.append(QRectF(x0, y0, 1.0, h))
+                    dense_end = x0 + 1.0
+                continue
+            rect = QRectF(x0, y0, x1 - x0, h)
+            (chosen if s.clip_id in self.selected else plain).append(rect)
+            if s.clip_id in self.conflicts:
+                red.append(rect)
+            if x1 - x0 >= TEXT_MIN_PX or s.loops > 1 or s.words:
+                wide.append((s, rect))
+        edge = cosmetic_pen(palette_colour(QPalette.ColorRole.Mid))
+        for rects, role in (
+            (plain, QPalette.ColorRole.Button),
+            (chosen, QPalette.ColorRole.Highlight),
+        ):
+            if rects:
+                p.setPen(edge)
+                p.setBrush(QBrush(palette_colour(role)))
+                p.drawRects(rects)
+        if red:
+            p.setPen(cosmetic_pen(CONFLICT, 2.0))
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawRects(red)
+        text_pen = cosmetic_pen(palette_colour(QPalette.ColorRole.ButtonText))
+        for s, rect in wide:
+            if s.loops > 1:
+                self._paint_loops(p, s, rect.left(), rect.right(), y0, h)
+            if s.words:
+                self._paint_words(p, px, s, y0, h, text_pen)
+            elif rect.width() >= TEXT_MIN_PX:
+                p.setPen(text_pen)
+                label = s.name if s.loops == 1 else f"{s.name} ×{s.loops}"
+                p.drawText(rect.adjusted(3, 0, -2, 0), Qt.AlignmentFlag.AlignVCenter, label)
+
+    def _paint_loops(
+        self, p: QPainter, s: ClipSpan, x0: float, x1: float, y0: float, h: float
+    ) -> None:
+        step = (x1 - x0) / s.loops
+        if step < 4.0:
+            return
+        p.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Mid), 1.0, Qt.PenStyle.DashLine))
+        for k in range(1, s.loops):
+            x = x0 + k * step
+            p.drawLine(QLineF(x, y0 + 2, x, y0 + h - 2))
+
+    def _paint_words(
+        self, p: QPainter, px: _Pixels, s: ClipSpan, y0: float, h: float, pen: QPen
+    ) -> None:
+        p.setPen(pen)
+        for text, a, b in s.words:
+            wa, wb = px.x(a), px.x(b)
+            p.drawLine(QLineF(wa, y0 + h * 0.7, wa, y0 + h))
+            if wb - wa >= 4.0 * len(text):
+                p.drawText(QRectF(wa + 1, y0, wb - wa, h), Qt.AlignmentFlag.AlignVCenter, text)
+
+    def _paint_curves(self, p: QPainter, px: _Pixels, t0: float, t1: float) -> None:
+        base = self.row + (1 + LANE_FILL) / 2
+        for n, (name, points) in enumerate(sorted(self.content.curves.items())):
+            path = QPainterPath()
+            for k, (t, w) in enumerate(points):
+                pt = QPointF(px.x(t), px.y(base - w * LANE_FILL))
+                if k == 0:
+                    path.moveTo(pt)
+                else:
+                    path.lineTo(pt)
+            colour = CURVE_COLOURS[n % len(CURVE_COLOURS)]
+            p.setPen(cosmetic_pen(colour, 1.5))
+            p.drawPath(path)
+            p.setBrush(QBrush(colour))
+            for t, w in points:
+                if t0 <= t <= t1:
+                    p.drawEllipse(QPointF(px.x(t), px.y(base - w * LANE_FILL)), 2.5, 2.5)
+            first = points[0]
+            p.drawText(QPointF(px.x(first[0]) + 4, px.y(base - first[1] * LANE_FILL) - 2), name)
+
+    # -- interaction (pyqtgraph events) ------------------------------------------------
+    def span_at(self, x_s: float, pixel_s: float) -> tuple[ClipSpan | None, str]:
+        """The clip under time `x_s` and which part of it: its start or end edge, or the body."""
+        s = self.content.at(x_s, pixel_s * EDGE_PX)
+        if s is None:
+            return None, ""
+        if (s.end_s - s.start_s) / pixel_s > 3 * EDGE_PX:
+            if abs(x_s - s.start_s) <= pixel_s * EDGE_PX:
+                return s, "start"
+            if abs(x_s - s.end_s) <= pixel_s * EDGE_PX:
+                return s, "end"
+        return s, "move"
+
+    def _pixel_s(self) -> float:
+        px = self.pixelWidth()
+        return float(px) if px else 1e-3
+
+    def mouseClickEvent(self, ev: Any) -> None:
+        if ev.button() != Qt.MouseButton.LeftButton:
+            return
+        s, _ = self.span_at(ev.pos().x(), self._pixel_s())
+        ev.accept()
+        if s is None:
+            self.sigEmptyClicked.emit()
+        else:
+            self.sigPressed.emit(self, s.clip_id, ev.modifiers())
+
+    def mouseDragEvent(self, ev: Any) -> None:
+        if ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        if ev.isStart():
+            s, part = self.span_at(ev.buttonDownPos().x(), self._pixel_s())
+            if s is None or self.is_header:
+                ev.ignore()  # the view box pans instead
+                return
+            self._drag_start_x = ev.buttonDownPos().x()
+            self.sigDragStarted.emit(self, s.clip_id, part)
+        ev.accept()
+        self.sigDragged.emit(ev.pos().x() - self._drag_start_x)
+        if ev.isFinish():
+            self.sigDragFinished.emit()
+
+    def hoverEvent(self, ev: Any) -> None:
+        if ev.isExit():
+            return
+        s, part = self.span_at(ev.pos().x(), self._pixel_s())
+        if s is None:
+            self.setToolTip("")
+            self.setCursor(Qt.CursorShape.ArrowCursor)
+            return
+        self.setToolTip(self.conflicts.get(s.clip_id, "") or f"{s.name} ({s.clip_id})")
+        edge = part in ("start", "end")
+        self.setCursor(Qt.CursorShape.SizeHorCursor if edge else Qt.CursorShape.OpenHandCursor)
+
+
+class GhostItem(pg.GraphicsObject):  # type: ignore[misc]
+    """The clips being dragged, drawn where they would go (a small item: cheap to move)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rects: list[QRectF] = []
+        self.setZValue(10)
+        self.paints = 0
+
+    def set_rects(self, rects: list[QRectF]) -> None:
+        self.prepareGeometryChange()
+        self.rects = rects
+        self.update()
+
+    def boundingRect(self) -> QRectF:
+        out = QRectF()
+        for r in self.rects:
+            out = out.united(r)
+        return out
+
+    def paint(
+        self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
+    ) -> None:
+        self.paints += 1
+        colour = palette_colour(QPalette.ColorRole.Highlight, 140)
+        p.setPen(
+            cosmetic_pen(
+                palette_colour(QPalette.ColorRole.HighlightedText), 1.0, Qt.PenStyle.DashLine
+            )
+        )
+        p.setBrush(QBrush(colour))
+        for r in self.rects:
+            p.drawRect(r)
+
+
+class LinksItem(pg.GraphicsObject):  # type: ignore[misc]
+    """Allen relations between clips as curved links from one clip's block to the other's."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.links: list[tuple[QPointF, QPointF, str]] = []
+        self.setZValue(5)
+
+    def set_links(self, links: list[tuple[QPointF, QPointF, str]]) -> None:
+        self.prepareGeometryChange()
+        self.links = links
+        self.update()
+
+    def boundingRect(self) -> QRectF:
+        out = QRectF()
+        for a, b, _ in self.links:
+            out = out.united(QRectF(a, b).normalized().adjusted(-1, -0.5, 1, 0.5))
+        return out
+
+    def paint(
+        self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
+    ) -> None:
+        px = _Pixels(p.transform())
+        p.save()
+        p.resetTransform()
+        p.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Link), 1.2, Qt.PenStyle.DotLine))
+        for a, b, label in self.links:
+            pa, pb = QPointF(px.x(a.x()), px.y(a.y())), QPointF(px.x(b.x()), px.y(b.y()))
+            path = QPainterPath(pa)
+            mid = (pa.x() + pb.x()) / 2
+            path.cubicTo(QPointF(mid, pa.y()), QPointF(mid, pb.y()), pb)
+            p.drawPath(path)
+            p.drawText((pa + pb) / 2, label)
+        p.restore()

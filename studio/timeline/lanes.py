@@ -1,0 +1,245 @@
+"""Lane layout: which track each row of the timeline shows, grouped per character, what each
+lane draws (its clips' spans, a speech clip's words, a key track's curves), and the commands the
+gestures on a lane make (move, trim, drop, paste). Pure Python, no Qt.
+
+Lane i covers y in [i, i + 1). Per character: a header row, then (unless collapsed) its body
+channels and its speech, viseme, expression and gesture tracks; then camera, light and music.
+"""
+
+from __future__ import annotations
+
+import bisect
+import dataclasses
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from studio.core.ids import next_id
+from studio.core.time import TimeExpr
+from studio.edit import Command, InsertClip, Macro, ResizeClip, SetClipField
+from studio.engine.library import MotionLibrary
+from studio.engine.registration import channel_for, registration_row
+from studio.engine.temporal import solve_move
+from studio.model.content import ID_PREFIX, AnimationContent
+from studio.model.kinds import TrackKind
+from studio.model.project import Clip, ExpressionKey, Project, Track, VisemeKey, track_id
+from studio.model.schedule import Schedule
+
+
+@dataclass(frozen=True)
+class Lane:
+    """One row: a track, or a character's header (track_id None)."""
+
+    label: str
+    track_id: str | None
+    character_id: str | None
+    kind: TrackKind | None
+
+
+@dataclass
+class ClipSpan:
+    clip_id: str
+    name: str
+    start_s: float
+    end_s: float
+    loops: int = 1
+    words: list[tuple[str, float, float]] = field(default_factory=list)
+
+
+@dataclass
+class LaneContent:
+    """A lane's clips sorted by start (with the running maximum of their ends, so that the
+    clips visible in a time window are found by bisection), and its key curves."""
+
+    spans: list[ClipSpan] = field(default_factory=list)
+    starts: list[float] = field(default_factory=list)
+    max_end: list[float] = field(default_factory=list)
+    curves: dict[str, list[tuple[float, float]]] = field(default_factory=dict)
+
+    def set_spans(self, spans: Iterable[ClipSpan]) -> None:
+        self.spans = sorted(spans, key=lambda s: s.start_s)
+        self.starts = [s.start_s for s in self.spans]
+        running, self.max_end = float("-inf"), []
+        for s in self.spans:
+            running = max(running, s.end_s)
+            self.max_end.append(running)
+
+    def visible(self, t0: float, t1: float) -> range:
+        """Indices of the spans that may overlap [t0, t1]."""
+        hi = bisect.bisect_right(self.starts, t1)
+        lo = bisect.bisect_left(self.max_end, t0, 0, hi)
+        return range(lo, hi)
+
+    def at(self, t: float, tolerance_s: float = 0.0) -> ClipSpan | None:
+        """The top-most (latest-starting) span under time `t`."""
+        for i in reversed(self.visible(t - tolerance_s, t + tolerance_s)):
+            s = self.spans[i]
+            if s.start_s - tolerance_s <= t <= s.end_s + tolerance_s:
+                return s
+        return None
+
+
+def character_name(project: Project, character_id: str) -> str:
+    try:
+        return project.character(character_id).name
+    except KeyError:
+        return character_id
+
+
+def track_name(track: Track) -> str:
+    if track.kind is TrackKind.BODY and track.channel is not None:
+        return track.channel.value.replace("_", " ")
+    return track.kind.value
+
+
+def layout_lanes(project: Project, collapsed: frozenset[str] = frozenset()) -> list[Lane]:
+    lanes: list[Lane] = []
+    for character in project.characters:
+        lanes.append(Lane(f"▾ {character.name}", None, character.id, None))
+        if character.id in collapsed:
+            lanes[-1] = Lane(f"▸ {character.name}", None, character.id, None)
+            continue
+        for track in project.tracks_of(character.id):
+            lanes.append(Lane(f"    {track_name(track)}", track.id, character.id, track.kind))
+    for track in project.tracks:
+        if track.kind.is_scene:
+            lanes.append(Lane(track.kind.value, track.id, None, track.kind))
+    return lanes
+
+
+def lane_content(project: Project, schedule: Schedule, track: Track) -> LaneContent:
+    content = LaneContent()
+    spans = []
+    for clip in track.clips:
+        r = schedule.clip_ranges.get(clip.id)
+        if r is None:
+            continue
+        words = [(w.text, w.start_s, w.end_s) for w in schedule.words.get(clip.id, [])]
+        spans.append(ClipSpan(clip.id, clip.name, r.start_s, r.end_s, clip.loops, words))
+    content.set_spans(spans)
+    for i, key in enumerate(track.keys):
+        t = schedule.key_times.get((track.id, i))
+        if t is None:
+            continue
+        if isinstance(key, VisemeKey):
+            name, weight = key.viseme, key.weight
+        elif isinstance(key, ExpressionKey):
+            name, weight = key.expression.value, key.weight
+        else:
+            name, weight = str(key.emotion), key.intensity
+        content.curves.setdefault(name, []).append((t, weight))
+    for points in content.curves.values():
+        points.sort()
+    return content
+
+
+def header_content(project: Project, schedule: Schedule, character_id: str) -> LaneContent:
+    """A collapsed character's header shows all its clips on one row."""
+    content = LaneContent()
+    spans = []
+    for track in project.tracks_of(character_id):
+        spans.extend(lane_content(project, schedule, track).spans)
+    content.set_spans(spans)
+    return content
+
+
+# -- the edits lane gestures make (pure: the view pushes what these return) ------------------
+
+
+def trim_command(
+    project: Project, clip_id: str, part: str, delta_s: float, loops_mode: bool
+) -> tuple[Command | None, str]:
+    """Dragging an edge by `delta_s`: trim one pass (ResizeClip), or with `loops_mode` (or a
+    clip that already loops) dragging the end changes the loop count."""
+    clip = project.clip(clip_id)
+    if clip.duration_s is None:
+        return None, f"{clip.name} lasts as long as its words; it cannot be trimmed"
+    if part == "end" and (loops_mode or clip.loops > 1):
+        loops = max(1, round((clip.duration_s * clip.loops + delta_s) / clip.duration_s))
+        if loops == clip.loops:
+            return None, ""
+        return SetClipField(clip_id, "loops", loops), f"{clip.name} now loops {loops} times"
+    sign = 1.0 if part == "end" else -1.0
+    per_pass = clip.duration_s + sign * delta_s / clip.loops
+    if per_pass <= 1e-3:
+        return None, f"{clip.name} cannot be shorter than a millisecond"
+    return ResizeClip(clip_id, round(per_pass, 6), keep_end=part == "start"), ""
+
+
+def move_command(
+    project: Project, clip_ids: list[str], delta_s: float
+) -> tuple[Command | None, list[str]]:
+    """solve_move for each dragged clip (so related clips follow), as one command; each plan is
+    tried on the project and taken back, so the next one sees where the last put things."""
+    done: list[Command] = []
+    moved: set[str] = set()
+    problems: list[str] = []
+    try:
+        for cid in clip_ids:
+            if cid in moved:
+                continue
+            edit = solve_move(project, cid, delta_s)
+            problems += edit.problems
+            moved |= edit.command.do(project).ids
+            done.append(edit.command)
+    except (ValueError, KeyError) as e:
+        return None, [f"cannot move: {e}"]
+    finally:
+        for command in reversed(done):
+            command.undo(project)
+    if len(done) == 1:
+        return done[0], problems
+    return Macro(f"Move {len(clip_ids)} clips", done), problems
+
+
+def drop_command(
+    project: Project,
+    schedule: Schedule,
+    library: MotionLibrary,
+    lane: Lane | None,
+    name: str,
+    time_s: float,
+) -> tuple[InsertClip | None, str]:
+    """Library animation `name` dropped on `lane` at `time_s` (project seconds): a clip for the
+    lane's character on the body channel its joints call for, or None and why not."""
+    motion = library.get(name)
+    if motion is None:
+        return None, f"There is no animation '{name}' in the library"
+    if lane is None:
+        return None, "Drop the animation on a lane"
+    if lane.character_id is None or lane.kind not in (None, TrackKind.BODY):
+        where = lane.label.strip()
+        return (
+            None,
+            f"{name} is a body animation: drop it on a character's body lane, not on {where}",
+        )
+    channel = channel_for(registration_row(motion, project.registration.get(name)))
+    track = track_id(TrackKind.BODY, lane.character_id, channel)
+    start = TimeExpr.at(round(schedule.to_document_time(max(0.0, time_s)), 6))
+    clip = Clip(
+        project.new_clip_id(TrackKind.BODY), start, AnimationContent(name), motion.duration_s
+    )
+    who = character_name(project, lane.character_id)
+    return InsertClip(track, clip), f"Added {name} for {who} on {channel.value} at {time_s:.2f} s"
+
+
+def paste_command(
+    project: Project, schedule: Schedule, clips: list[tuple[str, Clip]], at_s: float
+) -> Command | None:
+    """Copies of `clips` (track id, clip) with new ids, the first at `at_s`."""
+    starts = {
+        c.id: schedule.clip_ranges[c.id].start_s for _, c in clips if c.id in schedule.clip_ranges
+    }
+    if not starts:
+        return None
+    first = min(starts.values())
+    taken = set(project.ids())
+    commands: list[Command] = []
+    for tid, clip in clips:
+        new_id = next_id(ID_PREFIX.get(project.track(tid).kind, "c"), taken)
+        taken.add(new_id)
+        t = at_s + starts.get(clip.id, first) - first
+        start = TimeExpr.at(round(schedule.to_document_time(t), 6))
+        commands.append(
+            InsertClip(tid, dataclasses.replace(clip, id=new_id, start=start, time_id=None))
+        )
+    return Macro(f"Paste {len(commands)} clip(s)", commands)

@@ -1,0 +1,243 @@
+"""The session: one open project, its file, its motion library, the undo stack, the selection
+and the playhead, and the one place edits enter the project (`push`).
+
+Widgets take the session in `__init__`, listen to `changed(Change)` and never mutate the
+project: they build a studio.edit Command and push it. Long work (import, export) runs in a
+`BackgroundJob` off the GUI thread.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+from studio.edit import Change, Command
+from studio.engine.library import MotionLibrary, builtin_library
+from studio.engine.motion import Motion
+from studio.model.project import MotionRef, Project
+from studio.model.schedule import Schedule, resolve
+
+EDIT_ERRORS = (ValueError, KeyError, TypeError)
+"""What a command's do() raises when the edit is refused (it then changed nothing)."""
+
+
+class AddMotion(Command):
+    """Adds an imported animation to the project's motion list (and the session's library)."""
+
+    def __init__(self, ref: MotionRef) -> None:
+        self.ref = ref
+
+    @property
+    def label(self) -> str:
+        return f"Import animation {self.ref.name}"
+
+    def do(self, project: Project) -> Change:
+        if any(m.name == self.ref.name for m in project.motions):
+            raise ValueError(f"the project already has an animation '{self.ref.name}'")
+        project.motions.append(self.ref)
+        return Change(structure=True)
+
+    def undo(self, project: Project) -> Change:
+        project.motions.remove(self.ref)
+        return Change(structure=True)
+
+
+class _UndoEntry(QUndoCommand):
+    """A studio.edit Command on the Qt stack. The session has already done it once when it is
+    pushed, so the redo Qt calls on push only reports; later redos do it again."""
+
+    def __init__(self, session: Session, command: Command, first: Change) -> None:
+        super().__init__(command.label)
+        self.session, self.command, self._first = session, command, first
+        self._pushed = False
+
+    def redo(self) -> None:
+        if not self._pushed:
+            self._pushed = True
+            self.session.notify(self._first)
+            return
+        self.session.notify(self.command.do(self.session.project))
+
+    def undo(self) -> None:
+        self.session.notify(self.command.undo(self.session.project))
+
+
+class Session(QObject):
+    """Project + path + library + QUndoStack + selection + playhead."""
+
+    changed = Signal(object)  # Change
+    reset = Signal()  # a different project is open
+    refused = Signal(str)  # an edit could not be made: why
+    selection_changed = Signal()
+    playhead_changed = Signal(float)  # project seconds
+    face_changed = Signal(object)  # {"viseme": {...}, "expression": {...}} of the sliders
+
+    def __init__(
+        self,
+        project: Project,
+        path: Path | None = None,
+        library: MotionLibrary | None = None,
+        parent: QObject | None = None,
+    ) -> None:
+        super().__init__(parent)
+        self.stack = QUndoStack(self)
+        self._project, self._path = project, path
+        self._library = library if library is not None else builtin_library()
+        self._schedule: Schedule | None = None
+        self._selection: frozenset[str] = frozenset()
+        self._playhead_s = 0.0
+        self.last_error = ""
+
+    # -- what is open ------------------------------------------------------------------
+    @property
+    def project(self) -> Project:
+        return self._project
+
+    @property
+    def path(self) -> Path | None:
+        return self._path
+
+    @path.setter
+    def path(self, value: Path | None) -> None:
+        self._path = value
+
+    @property
+    def library(self) -> MotionLibrary:
+        return self._library
+
+    @property
+    def schedule(self) -> Schedule:
+        """The project's resolved times, recomputed after each change."""
+        if self._schedule is None:
+            self._schedule = resolve(self._project)
+        return self._schedule
+
+    def replace(self, project: Project, path: Path | None, library: MotionLibrary) -> None:
+        """Show another project: the history is cleared, the selection emptied."""
+        self._project, self._path, self._library = project, path, library
+        self._schedule = None
+        self._selection = frozenset()
+        self.stack.clear()
+        self.reset.emit()
+        self.selection_changed.emit()
+
+    def add_motions(self, motions: Iterable[Motion]) -> None:
+        self._library = self._library.with_motions(motions)
+
+    # -- edits -------------------------------------------------------------------------
+    def push(self, command: Command) -> bool:
+        """Do `command` once and put it on the undo stack; False (and `refused`) if it failed."""
+        try:
+            first = command.do(self._project)
+        except EDIT_ERRORS as e:
+            self.last_error = str(e).strip("'\"")
+            self.refused.emit(f"{command.label}: {self.last_error}")
+            return False
+        self.last_error = ""
+        self.stack.push(_UndoEntry(self, command, first))
+        return True
+
+    def notify(self, change: Change) -> None:
+        self._schedule = None
+        gone = {i for i in self._selection if not self._exists(i)}
+        if gone:
+            self._selection = self._selection - gone
+            self.selection_changed.emit()
+        self.changed.emit(change)
+
+    def _exists(self, clip_id: str) -> bool:
+        try:
+            self._project.clip(clip_id)
+        except KeyError:
+            return False
+        return True
+
+    # -- selection and playhead --------------------------------------------------------
+    @property
+    def selection(self) -> frozenset[str]:
+        return self._selection
+
+    def select(self, clip_ids: Iterable[str]) -> None:
+        new = frozenset(clip_ids)
+        if new != self._selection:
+            self._selection = new
+            self.selection_changed.emit()
+
+    @property
+    def playhead_s(self) -> float:
+        return self._playhead_s
+
+    def set_playhead(self, t_s: float) -> None:
+        t = max(0.0, float(t_s))
+        if t != self._playhead_s:
+            self._playhead_s = t
+            self.playhead_changed.emit(t)
+
+
+# -- long work off the GUI thread ------------------------------------------------------------
+
+
+class _JobSignals(QObject):
+    finished = Signal(object)
+    failed = Signal(object)
+
+
+class _Runnable(QRunnable):
+    def __init__(self, job: BackgroundJob) -> None:
+        super().__init__()
+        self.job = job
+
+    def run(self) -> None:
+        try:
+            value = self.job.work()
+        except Exception as e:  # reported to the GUI thread, which shows it
+            self.job.signals.failed.emit(e)
+        else:
+            self.job.signals.finished.emit(value)
+
+
+class BackgroundJob(QObject):
+    """`work()` in a pool thread; `done(value)` or `error(exception)` back on the GUI thread,
+    unless `cancel()` was called first (then the result is dropped and `cancelled` emitted)."""
+
+    done = Signal(object)
+    error = Signal(object)
+    cancelled = Signal()
+
+    def __init__(self, title: str, work: Callable[[], Any], parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.title, self.work = title, work
+        self.signals = _JobSignals(self)
+        self._cancel = threading.Event()
+        self.running = False
+        self.signals.finished.connect(self._on_finished)
+        self.signals.failed.connect(self._on_failed)
+
+    def start(self, pool: QThreadPool | None = None) -> None:
+        self.running = True
+        (pool or QThreadPool.globalInstance()).start(_Runnable(self))
+
+    @property
+    def is_cancelled(self) -> bool:
+        return self._cancel.is_set()
+
+    def cancel(self) -> None:
+        if self.running and not self._cancel.is_set():
+            self._cancel.set()
+            self.running = False
+            self.cancelled.emit()
+
+    def _on_finished(self, value: object) -> None:
+        if not self._cancel.is_set():
+            self.running = False
+            self.done.emit(value)
+
+    def _on_failed(self, error: object) -> None:
+        if not self._cancel.is_set():
+            self.running = False
+            self.error.emit(error)

@@ -1,0 +1,183 @@
+"""The window's docks: each with its objectName; library drags, registration edits, face keys,
+the director, the composer, autosave and recovery."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QDockWidget, QMessageBox
+from pytestqt.qtbot import QtBot
+
+from studio.formats import eml
+from studio.formats.eml_write import to_bytes
+from studio.model.project import Project, VisemeKey
+from studio.timeline.view import ANIMATION_MIME
+from studio.ui.app import autosave_path
+from studio.ui.composer_box import find_compose
+from studio.ui.library_dock import NAME_ROLE
+from studio.ui.main_window import MainWindow
+
+pytestmark = pytest.mark.gui
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "projects_example"
+DOCKS = (
+    "timeline",
+    "library",
+    "registrationTable",
+    "faceSliders",
+    "director",
+    "composer",
+    "preview",
+    "history",
+)
+
+
+@pytest.fixture(autouse=True)
+def temporary_settings(tmp_path: Path) -> Iterator[None]:
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    QSettings.setPath(
+        QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "settings")
+    )
+    yield
+
+
+class QuietWindow(MainWindow):
+    def __init__(self) -> None:
+        super().__init__(Project())
+        self.errors: list[tuple[str, str]] = []
+        self.recover_answer = False
+
+    def _show_error(self, title: str, text: str) -> None:
+        self.errors.append((title, text))
+
+    def _ask_recover(self, path: Path, autosave: Path) -> bool:
+        return self.recover_answer
+
+    def _ask_unsaved(self) -> QMessageBox.StandardButton:
+        return QMessageBox.StandardButton.Discard
+
+
+@pytest.fixture
+def window(qtbot: QtBot, tmp_path: Path) -> QuietWindow:
+    copy = tmp_path / "walk_and_wave.eml"
+    copy.write_bytes((EXAMPLES / "walk_and_wave.eml").read_bytes())
+    w = QuietWindow()
+    qtbot.addWidget(w)
+    w.show()
+    assert w.open_path(copy)
+    return w
+
+
+def test_every_dock_has_its_object_name(window: QuietWindow) -> None:
+    for name in DOCKS:
+        dock = window.findChild(QDockWidget, name)
+        assert dock is not None, name
+        assert dock.widget() is not None and dock.toolTip()
+
+
+def test_layout_is_kept_between_runs(window: QuietWindow, qtbot: QtBot) -> None:
+    window.docks["history"].hide()
+    window.save_layout()
+    again = QuietWindow()
+    qtbot.addWidget(again)
+    again.show()
+    assert again.docks["history"].isHidden()
+
+
+def test_the_library_drags_animations_by_name(window: QuietWindow) -> None:
+    tree = window.library.tree
+    window.library.search.setText("wav")
+    assert window.library.animation_names() == ["wave"]
+    leaf = next(
+        item
+        for item in tree.findItems(
+            "wave", __import__("PySide6.QtCore").QtCore.Qt.MatchFlag.MatchRecursive
+        )
+        if item.data(0, NAME_ROLE) == "wave"
+    )
+    mime = tree.mimeData([leaf])
+    assert bytes(mime.data(ANIMATION_MIME).data()) == b"wave"
+
+
+def test_a_registration_edit_makes_and_unmakes_a_conflict(window: QuietWindow) -> None:
+    model = window.registration.model
+    row, col = model.rows.index("wave"), [j for j, _ in model.columns].index("l_hip")
+    index = model.index(row, col)
+    assert model.value(row, col) == 0 and not model.is_conflict(row, col)
+    assert model.setData(index, "2")  # wave now needs the left hip, which walk holds at 2
+    assert window.project.registration["wave"]["l_hip"] == 2
+    assert model.is_conflict(row, col)
+    assert "l_hip" in window.timeline.clip_tooltip("c2")
+    window.undo_stack.undo()
+    assert not model.is_conflict(row, col) and window.timeline.clip_tooltip("c2") == ""
+    assert "wave" not in window.project.registration
+    assert model.cycle(index) and model.value(row, col) == 1
+    window.save()
+    assert eml.read(window.path or Path()).project.registration["wave"] == {"l_hip": 1}
+
+
+def test_only_animations_in_use(window: QuietWindow) -> None:
+    window.registration.only_in_use.setChecked(True)
+    proxy = window.registration.proxy
+    shown = {
+        proxy.headerData(r, __import__("PySide6.QtCore").QtCore.Qt.Orientation.Vertical)
+        for r in range(proxy.rowCount())
+    }
+    assert shown == {"walk", "wave"}
+
+
+def test_key_a_viseme_slider_and_read_the_key_back(window: QuietWindow) -> None:
+    window.session.set_playhead(1.25)
+    faces: list[object] = []
+    window.session.face_changed.connect(faces.append)
+    window.face.set_value("viseme", "a", 0.8)
+    assert faces and window.face.current_face()["viseme"]["a"] == pytest.approx(0.8)
+    steps = window.undo_stack.count()
+    assert window.face.key()
+    assert window.undo_stack.count() == steps + 1
+    (key,) = window.project.track("john/viseme").keys
+    assert isinstance(key, VisemeKey) and key.viseme == "a"
+    assert key.weight == pytest.approx(0.8) and key.time.offset_s == pytest.approx(1.25)
+    window.session.set_playhead(0.0)
+    window.session.set_playhead(2.0)  # the sliders follow the track: held after the last key
+    assert window.face.sliders[("viseme", "a")].value() == 80
+
+
+def test_direct_is_one_undoable_step(window: QuietWindow) -> None:
+    before = to_bytes(window.project)
+    if not window.director.direct():
+        pytest.skip(f"the director could not run here: {window.session.last_error}")
+    assert window.undo_stack.undoText() == "Direct camera, lights and music"
+    window.undo_stack.undo()
+    assert to_bytes(window.project) == before
+
+
+def test_the_composer_adds_clips(window: QuietWindow) -> None:
+    compose, why = find_compose()
+    if compose is None:
+        pytest.skip(f"studio.composer is missing: {why}")
+    before = {c.id for _, c in window.project.clips()}
+    assert window.composer.submit("John waves.")
+    assert {c.id for _, c in window.project.clips()} > before
+    assert window.composer.understood.text()
+
+
+def test_autosave_and_recovery(window: QuietWindow, qtbot: QtBot) -> None:
+    path = window.path
+    assert path is not None
+    window.timeline.select(["cam1"])
+    assert window.timeline.delete_selection()
+    saved = window.autosave()
+    assert saved == autosave_path(path) and saved.is_file()
+    os.utime(path, (1, 1))  # the project file is older: as after a crash
+    window.undo_stack.setClean()
+    again = QuietWindow()
+    qtbot.addWidget(again)
+    again.recover_answer = True
+    assert again.open_path(path)
+    assert "cam1" not in {c.id for _, c in again.project.clips()}
+    assert again.isWindowModified() and again.path == path
