@@ -22,7 +22,7 @@ def main(argv: list[str]) -> int:
     project = Path(argv[1]) if len(argv) > 1 else None
     app = QApplication(sys.argv[:1])
     window = start_window(project)
-    window.resize(1000, 560)
+    window.resize(1440, 900)
 
     def grab() -> None:
         window.grab().save(str(out))

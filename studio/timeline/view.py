@@ -66,6 +66,10 @@ class TimeAxis(pg.AxisItem):  # type: ignore[misc]
         return [f"{v:.{digits}f}s" for v in values]
 
 
+MIN_VISIBLE_LANES = 16
+"""The timeline keeps at least this many lanes readable before it scrolls or zooms."""
+
+
 class LaneAxis(pg.AxisItem):  # type: ignore[misc]
     """The lane names on the left."""
 
@@ -163,6 +167,9 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
             self.lane_axis.update()
             self.view_box.setLimits(yMin=0, yMax=max(1, len(lanes)))
             self.view_box.setYRange(0, max(1, len(lanes)), padding=0)
+            # Lanes stay readable: at least a text line each (up to a screenful of them).
+            line = self.fontMetrics().height() + 4
+            self.setMinimumHeight(min(len(lanes), MIN_VISIBLE_LANES) * line + 3 * line)
         self._refresh_contents(project, schedule)
 
     def _label_width(self) -> int:

@@ -4,7 +4,6 @@ an image, with the sliders' current face; or a label saying why there is no 3D p
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 from PySide6.QtCore import Qt
@@ -32,30 +31,48 @@ class PreviewPanel(QWidget):
         layout.addWidget(self.image, 1)
         layout.addWidget(self.face)
         self._renderer: Any = None
+        self._builder: Any = None
         self._face: dict[str, dict[str, float]] = {}
         self.reason = self._start()
         if self.reason:
             self.image.setText(f"No 3D preview: {self.reason}")
             self.image.setWordWrap(True)
         session.playhead_changed.connect(lambda _t: self.refresh())
-        session.changed.connect(lambda _c: self.refresh())
+        session.changed.connect(self._on_change)
+        session.reset.connect(lambda: self._on_change(None))
         session.face_changed.connect(self._on_face)
 
     def _start(self) -> str:
         try:
-            renderer = importlib.import_module("studio.preview.renderer")
-            scene = importlib.import_module("studio.preview.scene")
-        except Exception as e:
+            from studio.preview import renderer
+        except Exception as e:  # moderngl missing or broken: the rest of the studio works
             return f"studio.preview is not available ({e})"
-        build = getattr(scene, "build_scene", None) or getattr(scene, "scene_at", None)
-        if build is None:
-            return "the preview cannot build a scene yet (no studio.preview.scene.build_scene)"
         try:
             self._renderer = renderer.offscreen_renderer(*SIZE)
         except Exception as e:
             return str(e)
-        self._build = build
         return ""
+
+    def _scene(self) -> Any:
+        """The scene at the playhead; the builder is rebuilt after each change of the project."""
+        from studio.engine.evaluate import Evaluator
+        from studio.gesture.player import GesturePlayer
+        from studio.preview.scene import SceneBuilder, with_face
+
+        if self._builder is None:
+            project, schedule = self.session.project, self.session.schedule
+            evaluator = Evaluator(
+                project, self.session.library, schedule, GesturePlayer(project, schedule)
+            )
+            self._builder = SceneBuilder(evaluator, SIZE[0] / SIZE[1])
+        scene = self._builder.at(self.session.playhead_s)
+        chars = self.session.project.characters
+        if self._face and chars:
+            face = self._face
+            scene = with_face(
+                scene, chars[0].id, face.get("viseme", {}), face.get("expression", {})
+            )
+        return scene
 
     def _on_face(self, face: dict[str, dict[str, float]]) -> None:
         self._face = face
@@ -63,12 +80,15 @@ class PreviewPanel(QWidget):
         self.face.setText("Face: " + (", ".join(shown) or "neutral"))
         self.refresh()
 
+    def _on_change(self, _change: object) -> None:
+        self._builder = None
+        self.refresh()
+
     def refresh(self) -> None:
         if self._renderer is None or not self.isVisible():
             return
         try:
-            scene = self._build(self.session.project, self.session.playhead_s)
-            pixels = self._renderer.render(scene)
+            pixels = self._renderer.render(self._scene())
         except Exception as e:
             self.image.setText(f"Cannot render: {e}")
             return
