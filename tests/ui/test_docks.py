@@ -181,3 +181,26 @@ def test_autosave_and_recovery(window: QuietWindow, qtbot: QtBot) -> None:
     assert again.open_path(path)
     assert "cam1" not in {c.id for _, c in again.project.clips()}
     assert again.isWindowModified() and again.path == path
+
+
+def test_the_preview_dock_shows_the_scene_at_the_playhead(window: QuietWindow) -> None:
+    import numpy as np
+
+    panel = window.preview
+    if panel.reason:
+        pytest.skip(f"no off-screen GL here: {panel.reason}")
+    window.docks["preview"].raise_()
+    window.session.set_playhead(2.0)
+    panel.refresh()
+    image = panel.image.pixmap().toImage()
+    assert not image.isNull() and image.width() > 100
+    colours = {
+        image.pixel(x, y) for x in range(0, image.width(), 7) for y in range(0, image.height(), 7)
+    }
+    assert len(colours) > 20  # a figure on a floor, not a blank frame
+    before = np.array([image.pixel(x, 40) for x in range(image.width())])
+    window.session.set_playhead(0.0)
+    panel.refresh()
+    after_img = panel.image.pixmap().toImage()
+    after = np.array([after_img.pixel(x, 40) for x in range(after_img.width())])
+    assert (before != after).any()  # the preview follows the playhead: the scene moved
