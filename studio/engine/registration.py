@@ -100,21 +100,31 @@ def rows_of(
 
 
 def find_conflicts(project: Project, library: MotionLibrary, schedule: Schedule) -> list[Conflict]:
-    """Every pair of overlapping clips of one character holding a joint at 2 in both rows."""
+    """Every pair of overlapping clips of one character holding a joint at 2 in both rows.
+
+    A sweep over the clips sorted by start compares each clip only with those that begin
+    before it ends, so a long timeline costs its overlaps, not all its pairs."""
     found: list[Conflict] = []
     for character in project.characters:
         clips = body_clips(project, character.id)
         rows = rows_of(project, library, clips)
-        for i, a in enumerate(clips):
-            for b in clips[i + 1 :]:
-                ra, rb = schedule.clip_ranges.get(a.id), schedule.clip_ranges.get(b.id)
-                if ra is None or rb is None or a.id not in rows or b.id not in rows:
-                    continue
-                if not ra.overlaps(rb):
-                    continue
-                joints = sorted(
-                    j for j, v in rows[a.id].items() if v == 2 and rows[b.id].get(j) == 2
-                )
-                if joints:
-                    found.append(Conflict(character.id, a.id, b.id, tuple(joints)))
+        timed = sorted(
+            (c for c in clips if c.id in rows and c.id in schedule.clip_ranges),
+            key=lambda c: schedule.clip_ranges[c.id].start_s,
+        )
+        essential = {cid: {j for j, v in row.items() if v == 2} for cid, row in rows.items()}
+        order = {c.id: n for n, c in enumerate(clips)}
+        pairs: list[tuple[int, int, tuple[str, ...]]] = []
+        for i, a in enumerate(timed):
+            ra = schedule.clip_ranges[a.id]
+            for b in timed[i + 1 :]:
+                rb = schedule.clip_ranges[b.id]
+                if rb.start_s >= ra.end_s:
+                    break
+                joints = essential[a.id] & essential[b.id]
+                if joints and ra.overlaps(rb):
+                    first, second = sorted((order[a.id], order[b.id]))
+                    pairs.append((first, second, tuple(sorted(joints))))
+        for first, second, joints in sorted(pairs):
+            found.append(Conflict(character.id, clips[first].id, clips[second].id, joints))
     return found
