@@ -121,10 +121,10 @@ def find_conflicts(project: Project, library: MotionLibrary, schedule: Schedule)
                 rb = schedule.clip_ranges[b.id]
                 if rb.start_s >= ra.end_s:
                     break
-                joints = essential[a.id] & essential[b.id]
-                if joints and ra.overlaps(rb):
+                shared = essential[a.id] & essential[b.id]
+                if shared and ra.overlaps(rb):
                     first, second = sorted((order[a.id], order[b.id]))
-                    pairs.append((first, second, tuple(sorted(joints))))
+                    pairs.append((first, second, tuple(sorted(shared))))
         for first, second, joints in sorted(pairs):
             found.append(Conflict(character.id, clips[first].id, clips[second].id, joints))
     return found
