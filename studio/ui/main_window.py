@@ -37,11 +37,12 @@ from studio.ui.composer_box import ComposerBox
 from studio.ui.director_panel import DirectorPanel
 from studio.ui.face_sliders import FaceSliders
 from studio.ui.library_dock import LibraryPanel
+from studio.ui.playback import Playback
 from studio.ui.preview_dock import PreviewPanel
 from studio.ui.project_tree import ProjectTree, plural
 from studio.ui.registration_table import RegistrationPanel
 from studio.ui.session import BackgroundJob, Session
-from studio.ui.shortcuts import Transport, install_transport_keys
+from studio.ui.shortcuts import install_transport_keys
 
 EML_FILTER = "EML projects (*.eml)"
 MOTION_FILTER = "Motion files (*.bvh *.wrl *.wrl.gz *.x3d)"
@@ -81,7 +82,7 @@ class MainWindow(FileActions, QMainWindow):
         self.job: BackgroundJob | None = None
         self.undo_stack = self.session.stack
         self.undo_stack.cleanChanged.connect(self._on_clean_changed)
-        self.transport = Transport(self.session, self)
+        self.transport = Playback(self.session, self)
         self._make_docks()
         self._make_status_bar()
         self._make_actions()
@@ -187,6 +188,8 @@ class MainWindow(FileActions, QMainWindow):
         s.changed.connect(self._on_changed)
         s.reset.connect(self._on_reset)
         s.refused.connect(self.say)
+        self.transport.notice.connect(self.say)
+        self.transport.playing_changed.connect(self.play_action.setChecked)
         s.playhead_changed.connect(self._on_playhead)
         self.timeline.playheadMoved.connect(s.set_playhead)
         self.timeline.message.connect(self.say)
@@ -223,6 +226,9 @@ class MainWindow(FileActions, QMainWindow):
         self.prefs_action = a("&Preferences…", "", "Ruler units and autosave")
         self.keys_action = a("&Keys and Mouse", "F1", "What each key and mouse gesture does")
         self.about_action = a("&About Studio", "", "What this program is")
+        self.play_action = a("&Play", "", "Play or pause from the playhead, with sound (Space)")
+        self.play_action.setCheckable(True)
+        self.play_action.triggered.connect(lambda _on: self.transport.toggle())
         self.undo_action.triggered.connect(self.undo_stack.undo)
         self.redo_action.triggered.connect(self.undo_stack.redo)
         self.undo_stack.canUndoChanged.connect(self.undo_action.setEnabled)
@@ -278,6 +284,8 @@ class MainWindow(FileActions, QMainWindow):
         toolbar.addActions([self.undo_action, self.redo_action])
         toolbar.addSeparator()
         toolbar.addActions([self.import_action, self.export_action, self.fit_action])
+        toolbar.addSeparator()
+        toolbar.addAction(self.play_action)
 
     # -- showing state -------------------------------------------------------------------
     def say(self, text: str) -> None:

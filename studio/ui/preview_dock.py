@@ -1,59 +1,90 @@
-"""The preview dock: off-screen renders of the playhead time (studio.preview.renderer) shown as
-an image, with the sliders' current face; or a label saying why there is no 3D preview.
+"""The preview dock: the scene at the playhead, with the sliders' current face, drawn by the GL
+widget of studio.preview.widget where the platform has windows with OpenGL, else as off-screen
+(EGL) renders in an image, else a line saying why there is no 3D preview. A switch picks the
+director's camera or the free orbit camera.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QImage, QPixmap
-from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
+from PySide6.QtGui import QGuiApplication
+from PySide6.QtWidgets import QComboBox, QLabel, QVBoxLayout, QWidget
 
 from studio.ui.session import Session
 
-SIZE = (320, 240)
+if TYPE_CHECKING:
+    from studio.preview.widget import PreviewView
+
+NO_GL_PLATFORMS = ("offscreen", "minimal")
+CAMERAS = (("director", "Director's camera"), ("free", "Free camera"))
+
+
+def platform_has_gl() -> bool:
+    """Whether widgets here can have an OpenGL context (not the offscreen/minimal platforms)."""
+    return QGuiApplication.platformName() not in NO_GL_PLATFORMS
 
 
 class PreviewPanel(QWidget):
-    def __init__(self, session: Session, parent: QWidget | None = None) -> None:
+    def __init__(
+        self, session: Session, parent: QWidget | None = None, use_gl: bool | None = None
+    ) -> None:
         super().__init__(parent)
         self.session = session
-        self.image = QLabel(self)
-        self.image.setObjectName("previewImage")
-        self.image.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.image.setToolTip("The scene at the playhead")
+        self.camera_box = QComboBox(self)
+        self.camera_box.setObjectName("previewCamera")
+        self.camera_box.setToolTip("Film with the director's camera or steer a free one")
+        for mode, text in CAMERAS:
+            self.camera_box.addItem(text, mode)
         self.face = QLabel(self)
         self.face.setObjectName("previewFace")
         self.face.setWordWrap(True)
         self.face.setToolTip("The face the sliders set")
-        layout = QVBoxLayout(self)
-        layout.addWidget(self.image, 1)
-        layout.addWidget(self.face)
-        self._renderer: Any = None
         self._builder: Any = None
         self._face: dict[str, dict[str, float]] = {}
-        self.reason = self._start()
-        if self.reason:
-            self.image.setText(f"No 3D preview: {self.reason}")
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.camera_box)
+        self.view, self._reason = self._start(platform_has_gl() if use_gl is None else use_gl)
+        view = self.view
+        if view is not None:
+            self.image = view.image
+            layout.addWidget(view, 1)
+            self.camera_box.currentIndexChanged.connect(
+                lambda i: view.set_camera_mode(self.camera_box.itemData(i))
+            )
+            if view.gl is not None:
+                view.gl.camera_mode_changed.connect(self._show_mode)
+        else:
+            self.image = QLabel(self)
+            self.image.setObjectName("previewImage")
             self.image.setWordWrap(True)
+            self.image.setText(f"No 3D preview: {self._reason}")
+            self.camera_box.setEnabled(False)
+            layout.addWidget(self.image, 1)
+        layout.addWidget(self.face)
         session.playhead_changed.connect(lambda _t: self.refresh())
         session.changed.connect(self._on_change)
         session.reset.connect(lambda: self._on_change(None))
         session.face_changed.connect(self._on_face)
 
-    def _start(self) -> str:
+    def _start(self, use_gl: bool) -> tuple[PreviewView | None, str]:
         try:
-            from studio.preview import renderer
+            from studio.preview.widget import PreviewView
         except Exception as e:  # moderngl missing or broken: the rest of the studio works
-            return f"studio.preview is not available ({e})"
-        try:
-            self._renderer = renderer.offscreen_renderer(*SIZE)
-        except Exception as e:
-            return str(e)
-        return ""
+            return None, f"studio.preview is not available ({e})"
+        return PreviewView(self._scene, use_gl, self), ""
 
-    def _scene(self) -> Any:
+    @property
+    def reason(self) -> str:
+        """Why there is no 3D preview ("" when there is one)."""
+        return self._reason or (self.view.reason if self.view is not None else "")
+
+    def _show_mode(self, mode: str) -> None:
+        index = self.camera_box.findData(mode)
+        if index >= 0 and index != self.camera_box.currentIndex():
+            self.camera_box.setCurrentIndex(index)
+
+    def _scene(self, aspect: float) -> Any:
         """The scene at the playhead; the builder is rebuilt after each change of the project."""
         from studio.engine.evaluate import Evaluator
         from studio.gesture.player import GesturePlayer
@@ -64,7 +95,8 @@ class PreviewPanel(QWidget):
             evaluator = Evaluator(
                 project, self.session.library, schedule, GesturePlayer(project, schedule)
             )
-            self._builder = SceneBuilder(evaluator, SIZE[0] / SIZE[1])
+            self._builder = SceneBuilder(evaluator, aspect)
+        self._builder.aspect = aspect
         scene = self._builder.at(self.session.playhead_s)
         chars = self.session.project.characters
         if self._face and chars:
@@ -85,13 +117,5 @@ class PreviewPanel(QWidget):
         self.refresh()
 
     def refresh(self) -> None:
-        if self._renderer is None or not self.isVisible():
-            return
-        try:
-            pixels = self._renderer.render(self._scene())
-        except Exception as e:
-            self.image.setText(f"Cannot render: {e}")
-            return
-        h, w = pixels.shape[:2]
-        image = QImage(pixels.tobytes(), w, h, 3 * w, QImage.Format.Format_RGB888)
-        self.image.setPixmap(QPixmap.fromImage(image.copy()))
+        if self.view is not None and self.isVisible():
+            self.view.refresh()
