@@ -80,3 +80,18 @@ def test_without_a_tts_engine_timings_come_from_the_dictionary(hello: Path) -> N
     assert voice["audio"] is None
     assert tracks["actor/viseme"]["keys"]  # lip-sync from dictionary phonemes
     assert any("no TTS engine" in w for w in info["warnings"])
+
+
+def test_speak_lip_syncs_every_line_of_every_speaker(tmp_path: Path) -> None:
+    out = tmp_path / "talk.eml"
+    text = 'Mary said "Good morning, John!" happily. John said "I am so sad today." sadly.'
+    assert studio("compose", text, "-o", str(out), "--no-speech").returncode == 0
+    assert studio("speak", str(out)).returncode == 0
+    tracks, _ = _tracks(out)
+    for who in ("mary", "john"):
+        (line,) = tracks[f"{who}/speech"]["clips"]
+        keys = tracks[f"{who}/viseme"]["keys"]
+        assert keys and all(line["start"] <= k["time"] <= line["end"] for k in keys)
+    first = out.read_bytes()
+    assert studio("speak", str(out)).returncode == 0  # speaking again replaces, never loses
+    assert out.read_bytes() == first

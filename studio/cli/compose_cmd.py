@@ -6,15 +6,14 @@ import argparse
 import sys
 from pathlib import Path
 
+from studio.cli.engine_cmds import speak_into
 from studio.composer.compose import compose
 from studio.core.errors import UsageError
-from studio.edit import Macro
-from studio.edit.base import Command
 from studio.formats import eml
 from studio.model.markup import Markup
 from studio.model.project import Character, Project
 from studio.model.schedule import resolve
-from studio.speech.project_speech import audio_commands, speak_project, timings_of, voice_of
+from studio.speech.project_speech import speak_project, timings_of, voice_of
 from studio.speech.synthesis import synthesize_markup
 
 EXIT_OK, EXIT_NOTHING = 0, 2
@@ -25,23 +24,11 @@ def synthesised_length(markup: Markup, character: Character) -> float:
     return synthesize_markup(markup, voice_of(character)).timing.duration_s
 
 
-def _speak(project: Project, out: Path) -> list[Command]:
-    from studio.face.lipsync import lipsync_commands
-
+def _speak(project: Project, out: Path) -> None:
     speech = speak_project(project)
-    schedule = resolve(project, timings_of(project, speech))
-    commands, _ = audio_commands(project, speech, out)
-    for clip_id, synth in speech.results.items():
-        span = schedule.clip_ranges.get(clip_id)
-        if span is not None and synth.timing.phonemes:
-            commands.append(
-                lipsync_commands(
-                    project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
-                )
-            )
+    speak_into(project, out, speech, resolve(project, timings_of(project, speech)))
     for w in speech.warnings:
         print(f"{out}: warning: {w}", file=sys.stderr)
-    return commands
 
 
 def cmd_compose(args: argparse.Namespace) -> int:
@@ -64,7 +51,7 @@ def cmd_compose(args: argparse.Namespace) -> int:
         return EXIT_NOTHING
     composition.macro.do(project)
     if speech:
-        Macro("Speak", _speak(project, out)).do(project)
+        _speak(project, out)
     try:
         eml.write(project, out)
     except OSError as e:

@@ -221,24 +221,32 @@ def load_spoken(path: str) -> tuple[LoadResult, ProjectSpeech, Schedule]:
     return result, speech, schedule
 
 
-def cmd_speak(args: argparse.Namespace) -> int:
-    """Synthesise every line, write the WAVs beside the project, lip-sync, save."""
+def speak_into(
+    project: Project, out: Path, speech: ProjectSpeech, schedule: Schedule
+) -> list[Path]:
+    """Write each line's WAV beside `out`, point the clips at them and lip-sync every line."""
     from studio.face.lipsync import lipsync_commands
 
+    commands, written = audio_commands(project, speech, out)
+    Macro("Attach speech audio", commands).do(project)
+    # Each lip-sync is planned on the project as the previous one left it: it removes keys by
+    # index, and those shift as other lines' keys come and go.
+    for clip_id, synth in speech.results.items():
+        span = schedule.clip_ranges.get(clip_id)
+        if span is not None and synth.timing.phonemes:
+            lipsync_commands(
+                project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
+            ).do(project)
+    return written
+
+
+def cmd_speak(args: argparse.Namespace) -> int:
+    """Synthesise every line, write the WAVs beside the project, lip-sync, save."""
     source = Path(args.file)
     out = Path(args.out) if args.out else source
     result, speech, schedule = load_spoken(args.file)
     project = result.project
-    commands, written = audio_commands(project, speech, out)
-    for clip_id, synth in speech.results.items():
-        span = schedule.clip_ranges.get(clip_id)
-        if span is not None and synth.timing.phonemes:
-            commands.append(
-                lipsync_commands(
-                    project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
-                )
-            )
-    Macro("Speak", commands).do(project)
+    written = speak_into(project, out, speech, schedule)
     try:
         eml.write(project, out)
     except OSError as e:

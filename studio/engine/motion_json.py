@@ -71,7 +71,8 @@ class _Checker:
             raise self.fail(where, f"{len(t)} times for {count} keys")
         if np.any(np.diff(t) < 0):
             raise self.fail(where, "key times must not go backwards")
-        if t[0] < -1e-9 or t[-1] > duration_s + 1e-9:
+        # Times and durations are written to microseconds: allow that much rounding.
+        if t[0] < -1e-6 or t[-1] > duration_s + 1e-6:
             raise self.fail(where, f"key times must lie within 0 to {duration_s} s")
         return t
 
@@ -166,7 +167,7 @@ def motion_to_json(motion: Motion) -> dict[str, Any]:
         "name": motion.name,
         "category": motion.category,
         "description": motion.description,
-        "duration_s": motion.duration_s,
+        "duration_s": round(motion.duration_s, 6),
         "loop": motion.loop.value,
         "bounded": motion.bounded,
         "repeatable": motion.repeatable,

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from studio import __version__
+from studio.core.atomic import atomic_write_bytes
 from studio.director.cinematography import ShotCamera, frame_character, shot_target
 from studio.director.lighting import three_point_positions
 from studio.engine import quaternion as quat
@@ -73,14 +74,21 @@ def sounds(
 
 
 def _music_url(piece: str, out_dir: Path) -> tuple[str, bool]:
+    """The piece copied beside the world (`music/PIECE.wav`), so the world plays elsewhere too."""
     from studio.director.music import MusicLibrary
 
     try:
-        found = MusicLibrary.catalogue().piece(piece)
+        found = MusicLibrary.builtin().piece(piece)  # writes the piece once, into the cache
     except (KeyError, ValueError, OSError, LookupError):
         return piece, False
-    path = Path(found.file).resolve()
-    return os.path.relpath(path, out_dir.resolve()).replace(os.sep, "/"), path.is_file()
+    source = Path(found.file)
+    if not source.is_file():
+        return piece, False
+    target = out_dir / "music" / source.name
+    if not target.is_file() or target.stat().st_size != source.stat().st_size:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(target, source.read_bytes(), keep_backup=False)
+    return f"music/{source.name}", True
 
 
 Shots = list[tuple[float, float, Clip]]

@@ -229,7 +229,9 @@ def resolve(project: Project, timings: Mapping[str, SpeechTiming] | None = None)
     s.key_times = {k: v - origin for k, v in doc_keys.items()}
     s.time_ids = {k: v - origin for k, v in r.values.items() if v is not None}
     _speech_report(project, r, s)
-    _relation_report(project, s)
+    # Until a line is synthesised its length is a guess: relations tied to it are not judged.
+    guessed = {cid for cid, times in r.speech.items() if times.estimated}
+    _relation_report(project, s, guessed)
     return s
 
 
@@ -257,8 +259,10 @@ def _speech_report(project: Project, r: _Resolver, s: Schedule) -> None:
             )
 
 
-def _relation_report(project: Project, s: Schedule) -> None:
+def _relation_report(project: Project, s: Schedule, guessed: set[str]) -> None:
     for i, rel in enumerate(project.relations):
+        if rel.a in guessed or rel.b in guessed:
+            continue
         a, b = s.clip_ranges.get(rel.a), s.clip_ranges.get(rel.b)
         if a is None or b is None:
             continue

@@ -21,3 +21,24 @@ def test_imported_motions_shadow_and_extend_the_library() -> None:
     assert lib["walk"].category == "mine" and "wave" in lib
     assert builtin_library()["walk"].category != "mine"
     assert MotionLibrary([mine]).closest("wlak") == ["walk"]
+
+
+def test_a_motion_written_to_json_reads_back_whatever_its_duration() -> None:
+    import numpy as np
+
+    from studio.engine.motion_json import motion_to_json
+
+    odd = motion_from_json(
+        {
+            "format": "studio-motion",
+            "name": "odd",
+            "duration_s": 4.3583159,
+            "rotations": {
+                "r_elbow": {"times": [0.0, 4.3583159], "euler_deg": [[0, 0, 0], [-30, 0, 0]]}
+            },
+        },
+        "odd",
+    )
+    again = motion_from_json(motion_to_json(odd), "again")
+    rot, _ = again.sample(np.array([again.duration_s]))
+    assert again.duration_s == round(odd.duration_s, 6) and abs(rot[0, 0, 0]) > 0.2
