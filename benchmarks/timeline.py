@@ -118,6 +118,16 @@ def main() -> int:
     app.processEvents()
     n_lanes = sum(1 for lane in view.lanes if lane.track_id)
     repaint = timed(lambda: render(view))
+    # The same after each scroll by a pixel: no lane can reuse the image of its last paint.
+    (x0, x1), nudge = view.view_box.viewRange()[0], iter(range(1, 10_000))
+
+    def scrolled_render() -> None:
+        dx = next(nudge) % 2 * view.view_box.viewPixelSize()[0]
+        view.view_box.setXRange(x0 + dx, x1 + dx, padding=0)
+        render(view)
+
+    scrolled = timed(scrolled_render)
+    view.view_box.setXRange(x0, x1, padding=0)
     clip = project.tracks[0].clips[len(project.tracks[0].clips) // 2].id
     view.start_drag(clip, "move")
     step = iter(range(10_000))
@@ -143,6 +153,7 @@ def main() -> int:
     print(
         f"  full repaint      {repaint:7.2f} ms  (naive scene {naive_repaint:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
     )
+    print(f"  after a scroll    {scrolled:7.2f} ms  (repaint with every lane drawn afresh)")
     print(
         f"  drag update       {drag_ms:7.2f} ms  (naive scene {naive_drag_ms:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
     )

@@ -49,11 +49,28 @@ def tokenize(text: str) -> list[Token]:
     return tokens
 
 
+_SAID = frozenset(
+    {"said", "says", "asked", "asks", "replied", "shouted", "whispered", "answered", "cried"}
+)
+
+
+def _quote_ends_sentence(tokens: list[Token], i: int) -> bool:
+    """`"Hello!" Mary nodded.`: a quote ending in . ! or ? followed by a capitalised word ends
+    the sentence, unless that word's clause says who spoke (`"Hello!" John said.`)."""
+    t = tokens[i]
+    if t.kind != "quote" or not t.text or t.text[-1] not in _SENTENCE_END:
+        return False
+    following = tokens[i + 1 : i + 3]
+    if not following or following[0].kind != "word" or not following[0].text[:1].isupper():
+        return False
+    return not any(f.low in _SAID for f in following)
+
+
 def split_sentences(tokens: list[Token]) -> list[list[Token]]:
     sentences: list[list[Token]] = [[]]
-    for t in tokens:
+    for i, t in enumerate(tokens):
         sentences[-1].append(t)
-        if t.kind == "punct" and t.text in _SENTENCE_END:
+        if (t.kind == "punct" and t.text in _SENTENCE_END) or _quote_ends_sentence(tokens, i):
             sentences.append([])
     return [s for s in sentences if any(t.kind != "punct" for t in s)]
 
@@ -221,6 +238,9 @@ class Analyser:
     # -- clauses -------------------------------------------------------------------------------
     def clause(self, text: str, toks: list[Token]) -> Clause:
         c = Clause(text[toks[0].start : toks[-1].end] if toks else "")
+        if toks and toks[0].kind == "quote":
+            # `"Good night!" John said` is `John said "Good night!"`.
+            toks = [*toks[1:], toks[0]]
         k = self._subject_end(toks)
         c.subjects = [
             Mention(t.text, t.low in self.lex.pronouns)

@@ -8,14 +8,31 @@ the view turns a release into one command.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QLineF, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPalette, QPen, QTransform
+from PySide6.QtCore import QLineF, QPoint, QPointF, QRect, QRectF, Qt, Signal
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QImage,
+    QPaintEngine,
+    QPainter,
+    QPainterPath,
+    QPalette,
+    QPen,
+    QTransform,
+)
 from PySide6.QtWidgets import QApplication, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from studio.timeline.lanes import ClipSpan, LaneContent
+
+try:  # pyqtgraph's array of QRectF backed by numpy memory (what BarGraphItem draws with)
+    from pyqtgraph.Qt.internals import PrimitiveArray as _RectArray
+except ImportError:  # pragma: no cover - older pyqtgraph: a list of QRectF instead
+    _RectArray = None
 
 LANE_FILL = 0.8
 """The share of a lane's height a clip block covers."""
@@ -24,6 +41,7 @@ EDGE_PX = 5.0
 TEXT_MIN_PX = 28.0
 CONFLICT = QColor(220, 40, 40)
 CURVE_COLOURS = [QColor(c) for c in ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4")]
+_RECTS = _RectArray(QRectF, 4) if _RectArray is not None else None
 
 
 def palette_colour(role: QPalette.ColorRole, alpha: int = 255) -> QColor:
@@ -40,6 +58,44 @@ def cosmetic_pen(
     return pen
 
 
+def _mark_columns(x0: np.ndarray, narrow: np.ndarray) -> np.ndarray:
+    """Indices of the narrow spans drawn as a one-pixel mark: going through them in order, each
+    that starts at least a pixel after the last mark drawn."""
+    at = np.flatnonzero(narrow)
+    if len(at) < 2:
+        return at
+    nx = x0[at]
+    if bool(np.all(nx[1:] >= nx[:-1])):
+        # Sorted (the usual case): jump straight to the first one a pixel on.
+        chosen, k = [], 0
+        while k < len(nx):
+            chosen.append(k)
+            k = int(np.searchsorted(nx, nx[k] + 1.0, side="left"))
+        return at[chosen]
+    out, dense_end = [], float("-inf")
+    for k, x in enumerate(nx.tolist()):
+        if x >= dense_end:
+            out.append(k)
+            dense_end = x + 1.0
+    return at[out]
+
+
+def _draw_rects(p: QPainter, x: np.ndarray, w: np.ndarray, y0: float, h: float) -> None:
+    """One drawRects call for rectangles (x[i], y0, w[i], h), laid out straight into the
+    QRectF array Qt reads (no Python object per rectangle)."""
+    n = len(x)
+    if _RECTS is None:
+        p.drawRects([QRectF(a, y0, b, h) for a, b in zip(x.tolist(), w.tolist(), strict=True)])
+        return
+    _RECTS.resize(n)
+    out = _RECTS.ndarray()
+    out[:, 0] = x
+    out[:, 1] = y0
+    out[:, 2] = w
+    out[:, 3] = h
+    p.drawRects(*_RECTS.drawargs())
+
+
 class _Pixels:
     """Data -> pixel mapping of a painter with no rotation."""
 
@@ -51,6 +107,22 @@ class _Pixels:
 
     def y(self, row: float) -> float:
         return row * self.sy + self.dy
+
+
+_UNROTATED = (
+    QTransform.TransformationType.TxNone,
+    QTransform.TransformationType.TxTranslate,
+    QTransform.TransformationType.TxScale,
+)
+
+
+@dataclass
+class _LaneImage:
+    key: tuple[object, ...]
+    refs: tuple[object, ...]
+    region: QRect
+    exposed: QRectF
+    image: QImage
 
 
 class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
@@ -68,12 +140,15 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self.selected: frozenset[str] = frozenset()
         self.conflicts: dict[str, str] = {}
         self._drag_start_x = 0.0
+        self._image: _LaneImage | None = None
+        self._mask_cache: tuple[tuple[object, ...], np.ndarray, np.ndarray] | None = None
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
         self.setAcceptHoverEvents(True)
 
     def set_content(self, content: LaneContent) -> None:
         self.prepareGeometryChange()
         self.content = content
+        self._image = None
         self.update()
 
     def boundingRect(self) -> QRectF:
@@ -91,9 +166,19 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
     ) -> None:
         exposed = option.exposedRect
-        px = _Pixels(p.transform())
+        transform = p.transform()
+        px = _Pixels(transform)
         p.save()
         p.resetTransform()
+        image = self._cached_image(p, transform, exposed, px)
+        if image is not None:
+            p.drawImage(image[0], image[1])
+        else:
+            self._paint_lane(p, px, exposed)
+        p.restore()
+
+    def _paint_lane(self, p: QPainter, px: _Pixels, exposed: QRectF) -> None:
+        """Everything the lane shows, in device pixels (`p` with no transform but a shift)."""
         top = px.y(self.row + (1 - LANE_FILL) / 2)
         bottom = px.y(self.row + (1 + LANE_FILL) / 2)
         y0, h = min(top, bottom), abs(bottom - top)
@@ -111,47 +196,145 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self._paint_spans(p, px, exposed.left(), exposed.right(), y0, h)
         if self.content.curves:
             self._paint_curves(p, px, exposed.left(), exposed.right())
-        p.restore()
+
+    def _cached_image(
+        self, p: QPainter, transform: QTransform, exposed: QRectF, px: _Pixels
+    ) -> tuple[QPoint, QImage] | None:
+        """The lane as painted for this zoom and scroll, kept as an image of the painted device
+        pixels, so that a repaint of an unchanged lane is one blit. An image is drawn afresh when
+        the zoom, the scroll, the content, the selection, the conflicts, the palette or the font
+        change. None where painting directly is as good (key curves, a rotated or scaled
+        device, a partial repaint the image does not cover)."""
+        device = p.device()
+        if (
+            self.content.curves
+            or not self.content.spans
+            or device is None
+            or transform.type() not in _UNROTATED
+            or p.paintEngine().type() != QPaintEngine.Type.Raster
+            or device.devicePixelRatioF() != 1.0
+        ):
+            return None
+        lane = QRectF(QPointF(0, px.y(self.row)), QPointF(0, px.y(self.row + 1))).normalized()
+        bounds = (
+            p.clipBoundingRect()
+            if p.hasClipping()
+            else QRectF(0, 0, device.width(), device.height())
+        )
+        region = (
+            QRectF(bounds.left(), lane.top() - 2, bounds.width(), lane.height() + 4)
+            .intersected(bounds)
+            .toAlignedRect()
+        )
+        if region.isEmpty():
+            return None
+        key = (
+            transform.m11(),
+            transform.m22(),
+            transform.dx(),
+            transform.dy(),
+            QApplication.palette().cacheKey(),
+            p.font().key(),
+            p.renderHints(),
+            device.logicalDpiX(),
+            device.logicalDpiY(),
+        )
+        refs = (self.content, self.selected, self.conflicts)
+        c = self._image
+        same = (
+            c is not None
+            and c.key == key
+            and all(a is b for a, b in zip(c.refs, refs, strict=True))
+        )
+        if c is not None and same and c.region.contains(region) and c.exposed.contains(exposed):
+            return c.region.topLeft(), c.image
+        if c is not None and same and c.region.width() > region.width():
+            return None  # a small repaint (under a dragged ghost): keep the image of the lane
+        image = QImage(region.size(), QImage.Format.Format_ARGB32_Premultiplied)
+        image.setDotsPerMeterX(round(device.logicalDpiX() / 0.0254))
+        image.setDotsPerMeterY(round(device.logicalDpiY() / 0.0254))
+        if (image.logicalDpiX(), image.logicalDpiY()) != (
+            device.logicalDpiX(),
+            device.logicalDpiY(),
+        ):
+            return None
+        image.fill(0)
+        q = QPainter(image)
+        q.setRenderHints(p.renderHints())
+        q.setFont(p.font())
+        q.setPen(p.pen())
+        q.setBrush(p.brush())
+        q.translate(-region.x(), -region.y())
+        self._paint_lane(q, px, exposed)
+        q.end()
+        self._image = _LaneImage(key, refs, region, QRectF(exposed), image)
+        return region.topLeft(), image
+
+    def _masks(self) -> tuple[np.ndarray, np.ndarray]:
+        """Which spans are selected and which are in conflict, as boolean arrays (kept until the
+        content, the selection or the conflicts are replaced)."""
+        content, selected, conflicts = self.content, self.selected, self.conflicts
+        cached = self._mask_cache
+        if cached is not None and all(
+            a is b for a, b in zip(cached[0], (content, selected, conflicts), strict=True)
+        ):
+            return cached[1], cached[2]
+        spans = content.spans
+        chosen = (
+            np.fromiter((s.clip_id in selected for s in spans), bool, len(spans))
+            if selected
+            else np.zeros(len(spans), bool)
+        )
+        red = (
+            np.fromiter((s.clip_id in conflicts for s in spans), bool, len(spans))
+            if conflicts
+            else np.zeros(len(spans), bool)
+        )
+        self._mask_cache = ((content, selected, conflicts), chosen, red)
+        return chosen, red
 
     def _paint_spans(
         self, p: QPainter, px: _Pixels, t0: float, t1: float, y0: float, h: float
     ) -> None:
-        # Batched: one drawRects per style, text only where a block is wide enough to read.
-        plain: list[QRectF] = []
-        chosen: list[QRectF] = []
-        red: list[QRectF] = []
-        wide: list[tuple[ClipSpan, QRectF]] = []
-        dense_end = float("-inf")
-        for i in self.content.visible(t0, t1):
-            s = self.content.spans[i]
-            x0, x1 = px.x(s.start_s), px.x(s.end_s)
-            if x1 - x0 < 2.0:
-                # Below two pixels a clip is a mark: one column for all that fall on it.
-                if x0 >= dense_end:
-                    plain.append(QRectF(x0, y0, 1.0, h))
-                    dense_end = x0 + 1.0
-                continue
-            rect = QRectF(x0, y0, x1 - x0, h)
-            (chosen if s.clip_id in self.selected else plain).append(rect)
-            if s.clip_id in self.conflicts:
-                red.append(rect)
-            if x1 - x0 >= TEXT_MIN_PX or s.loops > 1 or s.words:
-                wide.append((s, rect))
+        # Vectorised: the visible spans' pixel extents as numpy arrays, one drawRects per style,
+        # text only where a block is wide enough to read (or loops, or shows words).
+        visible = self.content.visible(t0, t1)
+        lo, hi = visible.start, visible.stop
+        if hi <= lo:
+            return
+        x0 = self.content.start_arr[lo:hi] * px.sx + px.dx
+        x1 = self.content.end_arr[lo:hi] * px.sx + px.dx
+        w = x1 - x0
+        narrow = w < 2.0
+        wide = ~narrow
+        chosen_all, red_all = self._masks()
+        chosen = wide & chosen_all[lo:hi]
+        red = wide & red_all[lo:hi]
+        # Below two pixels a clip is a mark: one column for all that fall on it.
+        marks = np.zeros(len(w), bool)
+        marks[_mark_columns(x0, narrow)] = True
+        plain = marks | (wide & ~chosen)
+        rect_w = np.where(marks, 1.0, w)
         edge = cosmetic_pen(palette_colour(QPalette.ColorRole.Mid))
-        for rects, role in (
+        for mask, role in (
             (plain, QPalette.ColorRole.Button),
             (chosen, QPalette.ColorRole.Highlight),
         ):
-            if rects:
+            if mask.any():
                 p.setPen(edge)
                 p.setBrush(QBrush(palette_colour(role)))
-                p.drawRects(rects)
-        if red:
+                _draw_rects(p, x0[mask], rect_w[mask], y0, h)
+        if red.any():
             p.setPen(cosmetic_pen(CONFLICT, 2.0))
             p.setBrush(Qt.BrushStyle.NoBrush)
-            p.drawRects(red)
+            _draw_rects(p, x0[red], w[red], y0, h)
+        wide_at = np.flatnonzero(wide & ((w >= TEXT_MIN_PX) | self.content.fancy[lo:hi]))
+        if not len(wide_at):
+            return
         text_pen = cosmetic_pen(palette_colour(QPalette.ColorRole.ButtonText))
-        for s, rect in wide:
+        for j in wide_at.tolist():
+            s = self.content.spans[lo + j]
+            rect = QRectF(float(x0[j]), y0, float(w[j]), h)
             if s.loops > 1:
                 self._paint_loops(p, s, rect.left(), rect.right(), y0, h)
             if s.words:

@@ -13,6 +13,8 @@ import dataclasses
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from studio.core.ids import next_id
 from studio.core.time import TimeExpr
 from studio.edit import Command, InsertClip, Macro, ResizeClip, SetClipField
@@ -48,12 +50,19 @@ class ClipSpan:
 @dataclass
 class LaneContent:
     """A lane's clips sorted by start (with the running maximum of their ends, so that the
-    clips visible in a time window are found by bisection), and its key curves."""
+    clips visible in a time window are found by bisection), and its key curves. The same
+    times are kept as numpy arrays (`start_arr`, `end_arr`, and `fancy`: the spans that loop or
+    carry words), for painting a window of thousands of clips without a Python loop."""
 
     spans: list[ClipSpan] = field(default_factory=list)
     starts: list[float] = field(default_factory=list)
     max_end: list[float] = field(default_factory=list)
     curves: dict[str, list[tuple[float, float]]] = field(default_factory=dict)
+    start_arr: np.ndarray = field(default_factory=lambda: np.empty(0), compare=False, repr=False)
+    end_arr: np.ndarray = field(default_factory=lambda: np.empty(0), compare=False, repr=False)
+    fancy: np.ndarray = field(
+        default_factory=lambda: np.empty(0, dtype=bool), compare=False, repr=False
+    )
 
     def set_spans(self, spans: Iterable[ClipSpan]) -> None:
         self.spans = sorted(spans, key=lambda s: s.start_s)
@@ -62,6 +71,9 @@ class LaneContent:
         for s in self.spans:
             running = max(running, s.end_s)
             self.max_end.append(running)
+        self.start_arr = np.array(self.starts, dtype=np.float64)
+        self.end_arr = np.array([s.end_s for s in self.spans], dtype=np.float64)
+        self.fancy = np.array([s.loops > 1 or bool(s.words) for s in self.spans], dtype=bool)
 
     def visible(self, t0: float, t1: float) -> range:
         """Indices of the spans that may overlap [t0, t1]."""

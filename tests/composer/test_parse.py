@@ -61,3 +61,19 @@ def test_valency_three_and_unknown_verbs() -> None:
     assert c.verb == "give" and c.persons[0].word == "John" and c.objects[0].head == "loaf"
     (s,) = analyse("John flibbered.")
     assert s.clauses[0].verb == "flibber" and not s.clauses[0].known_verb
+
+
+def test_a_quote_ending_a_sentence_ends_it_and_a_leading_quote_keeps_its_speaker() -> None:
+    from studio.composer.compose import compose
+    from studio.model.project import Project
+
+    result = compose('John said "Hello!" Mary nodded. "Good night!" John said.', Project())
+    project = Project()
+    result.macro.do(project)
+    speech = {
+        t.character_id: [c.name for c in t.clips]
+        for t in project.tracks
+        if t.kind.value == "speech" and t.clips
+    }
+    assert speech == {"john": ["Hello!", "Good night!"]}
+    assert [c.name for c in project.track("mary/head").clips] == ["nod"]
