@@ -325,8 +325,12 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
                 p.setBrush(QBrush(palette_colour(role)))
                 _draw_rects(p, x0[mask], rect_w[mask], y0, h)
         if red.any():
-            p.setPen(cosmetic_pen(CONFLICT, 2.0))
-            p.setBrush(Qt.BrushStyle.NoBrush)
+            # A 1 px outline over a red wash: Qt's raster engine draws 2 px outlines on a slow
+            # path (about 4 µs a rectangle), which a conflict-heavy project cannot afford.
+            wash = QColor(CONFLICT)
+            wash.setAlpha(70)
+            p.setPen(cosmetic_pen(CONFLICT, 1.0))
+            p.setBrush(QBrush(wash))
             _draw_rects(p, x0[red], w[red], y0, h)
         wide_at = np.flatnonzero(wide & ((w >= TEXT_MIN_PX) | self.content.fancy[lo:hi]))
         if not len(wide_at):
