@@ -9,13 +9,13 @@ sentence would do). Prints one JSON object.
 from __future__ import annotations
 
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
 
 from studio.cli.compose_cmd import _speak, synthesised_length
 from studio.composer.compose import compose
-from studio.edit import Macro
 from studio.model.project import Project
 
 _STORY = [
@@ -59,14 +59,18 @@ def one_line_with_speech(folder: Path) -> None:
     p = Project()
     comp = compose('John said "Hello world!" happily.', p, speech_length=synthesised_length)
     comp.macro.do(p)
-    Macro("Speak", _speak(p, folder / "one.eml")).do(p)
+    _speak(p, folder / "one.eml")
 
 
 def main() -> None:
     story()  # warm the lexicon and library caches
-    with tempfile.TemporaryDirectory() as tmp:
-        one_line_with_speech(Path(tmp))  # fills the speech cache once, as a studio session would
-        speech_s = _best(lambda: one_line_with_speech(Path(tmp)))
+    with tempfile.TemporaryDirectory() as tmp, tempfile.TemporaryDirectory() as cache:
+        # A cold line: nothing in the speech cache yet (synthesis, lip-sync, WAV write).
+        os.environ["XDG_CACHE_HOME"] = cache
+        t0 = time.perf_counter()
+        one_line_with_speech(Path(tmp))
+        cold_s = time.perf_counter() - t0
+        speech_s = _best(lambda: one_line_with_speech(Path(tmp)))  # the same line, cached
     story_s = _best(story)
     base_s = _best(baseline, repeat=1)
     print(
@@ -78,9 +82,10 @@ def main() -> None:
                 "story_ok": story_s < GOAL_STORY_S,
                 "baseline_recompose_every_10th_sentence_s": round(base_s, 4),
                 "speedup_vs_baseline": round(base_s / story_s, 1),
-                "one_sentence_with_speech_s": round(speech_s, 4),
+                "one_sentence_with_speech_cold_s": round(cold_s, 4),
+                "one_sentence_with_speech_cached_s": round(speech_s, 4),
                 "speech_goal_s": GOAL_SPEECH_S,
-                "speech_ok": speech_s < GOAL_SPEECH_S,
+                "speech_ok": cold_s < GOAL_SPEECH_S,
             },
             indent=1,
         )
