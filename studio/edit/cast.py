@@ -130,7 +130,7 @@ class RemoveCharacter(Command):
 
 
 class SetCharacterField(Command):
-    """Sets a character's `name`, `loa` (1 or 2), `scale`, `position` or `heading_deg`."""
+    """Sets one of a character's fields: name, loa (1 or 2), scale, position, heading, voice."""
 
     def __init__(self, character_id: str, field: str, value: Any) -> None:
         self.character_id, self.field, self.value = character_id, field, value
