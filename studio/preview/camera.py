@@ -124,23 +124,16 @@ def framing_camera(
     centre = 0.5 * (lo + hi)
     target = (float(centre[0]), float(centre[1]), float(centre[2]))
     pitch = math.radians(8.0)
-    near, far = 0.1, 500.0
-    for _ in range(40):
-        mid = 0.5 * (near + far)
-        cam = orbit_camera(target, yaw_rad, pitch, mid, field_of_view_rad)
-        inside = _fits(cam, pts, aspect, fill)
-        near, far = (near, mid) if inside else (mid, far)
-    return orbit_camera(target, yaw_rad, pitch, far, field_of_view_rad)
-
-
-def _fits(cam: CameraView, pts: Float, aspect: float, fill: float) -> bool:
-    right, up, forward = cam.basis()
-    v = pts - np.array(cam.eye_m)
-    depth = v @ forward
-    if np.any(depth <= cam.near_m):
-        return False
-    tan_y = math.tan(cam.vertical_fov_rad(aspect) / 2.0) * fill
+    # The view's axes do not depend on the distance, so the nearest distance at which every
+    # point fits is found in closed form: a point at lateral offsets (x, y) and depth e + d
+    # fits when |x| <= tan_x (e + d) and |y| <= tan_y (e + d).
+    right, up, forward = orbit_camera(target, yaw_rad, pitch, 1.0, field_of_view_rad).basis()
+    rel = pts - centre
+    tan_y = math.tan(CameraView(target, target, field_of_view_rad).vertical_fov_rad(aspect) / 2.0)
+    tan_y *= fill
     tan_x = tan_y * aspect
-    return bool(
-        np.all(np.abs(v @ right) / depth <= tan_x) and np.all(np.abs(v @ up) / depth <= tan_y)
-    )
+    along = rel @ forward
+    need = np.maximum(np.abs(rel @ right) / tan_x, np.abs(rel @ up) / tan_y) - along
+    need = np.maximum(need, NEAR_M * 1.01 - along)
+    distance = float(min(max(need.max(initial=0.1) * (1.0 + 1e-9), 0.1), 500.0))
+    return orbit_camera(target, yaw_rad, pitch, distance, field_of_view_rad)
