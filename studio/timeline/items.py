@@ -27,7 +27,7 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import QApplication, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
-from studio.timeline.lanes import ClipSpan, LaneContent
+from studio.timeline.lanes import ClipSpan, KeyPoint, LaneContent
 
 try:  # pyqtgraph's array of QRectF backed by numpy memory (what BarGraphItem draws with)
     from pyqtgraph.Qt.internals import PrimitiveArray as _RectArray
@@ -38,6 +38,11 @@ LANE_FILL = 0.8
 """The share of a lane's height a clip block covers."""
 EDGE_PX = 5.0
 """How near (in pixels) to a clip's edge a press grabs the edge instead of the clip."""
+KEY_PX = 6.0
+"""How near (in pixels) to a key's point a press grabs the key."""
+KEY_DEAD_PX = 3.0
+"""A key drag changes the time (or the weight) only once the pointer has gone this far across
+(or up or down), so that a drag in time does not nudge the weight and the other way round."""
 TEXT_MIN_PX = 28.0
 CONFLICT = QColor(220, 40, 40)
 CURVE_COLOURS = [QColor(c) for c in ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4")]
@@ -133,6 +138,10 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
     sigDragged = Signal(float)  # seconds from the press
     sigDragFinished = Signal()
     sigEmptyClicked = Signal()
+    sigBand = Signal(object, object, object, bool)  # press point, pointer, modifiers, finished
+    sigKeyDragStarted = Signal(object, int)  # lane item, key index
+    sigKeyDragged = Signal(float, object)  # seconds from the press, weight (None: unchanged)
+    sigKeyDragFinished = Signal()
 
     def __init__(self, row: int, content: LaneContent, is_header: bool = False) -> None:
         super().__init__()
@@ -140,6 +149,10 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self.selected: frozenset[str] = frozenset()
         self.conflicts: dict[str, str] = {}
         self._drag_start_x = 0.0
+        self._drag_mode = ""  # "clip" | "band" | "key" while a drag lasts
+        self._key_moved = (False, False)  # the key drag has gone past KEY_DEAD_PX: across, up
+        self._drag_key: KeyPoint | None = None
+        self.key_preview: tuple[int, float, float] | None = None  # index, time, weight
         self._image: _LaneImage | None = None
         self._mask_cache: tuple[tuple[object, ...], np.ndarray, np.ndarray] | None = None
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
@@ -369,9 +382,29 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             if wb - wa >= 4.0 * len(text):
                 p.drawText(QRectF(wa + 1, y0, wb - wa, h), Qt.AlignmentFlag.AlignVCenter, text)
 
+    def weight_y(self, weight: float) -> float:
+        """The y (rows) at which a key of `weight` is drawn: 0 at the block's bottom, 1 at top."""
+        return self.row + (1 + LANE_FILL) / 2 - weight * LANE_FILL
+
+    def y_weight(self, y: float) -> float:
+        return min(1.0, max(0.0, (self.row + (1 + LANE_FILL) / 2 - y) / LANE_FILL))
+
+    def _shown_curves(self) -> dict[str, list[tuple[float, float]]]:
+        """The curves, with the key being dragged (`key_preview`) where the drag has it."""
+        preview = self.key_preview
+        if preview is None:
+            return self.content.curves
+        curves: dict[str, list[tuple[float, float]]] = {}
+        for k in self.content.keys:
+            point = (preview[1], preview[2]) if k.index == preview[0] else (k.t, k.weight)
+            curves.setdefault(k.name, []).append(point)
+        for points in curves.values():
+            points.sort()
+        return curves
+
     def _paint_curves(self, p: QPainter, px: _Pixels, t0: float, t1: float) -> None:
         base = self.row + (1 + LANE_FILL) / 2
-        for n, (name, points) in enumerate(sorted(self.content.curves.items())):
+        for n, (name, points) in enumerate(sorted(self._shown_curves().items())):
             path = QPainterPath()
             for k, (t, w) in enumerate(points):
                 pt = QPointF(px.x(t), px.y(base - w * LANE_FILL))
@@ -402,9 +435,24 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
                 return s, "end"
         return s, "move"
 
+    def key_at(self, x_s: float, y: float, pixel_s: float, pixel_y: float) -> KeyPoint | None:
+        """The key whose point is nearest (x_s, y), within KEY_PX pixels; None on a header."""
+        if self.is_header:
+            return None
+        best, best_d = None, KEY_PX * KEY_PX
+        for k in self.content.keys:
+            dx, dy = (k.t - x_s) / pixel_s, (self.weight_y(k.weight) - y) / pixel_y
+            if dx * dx + dy * dy <= best_d:
+                best, best_d = k, dx * dx + dy * dy
+        return best
+
     def _pixel_s(self) -> float:
         px = self.pixelWidth()
         return float(px) if px else 1e-3
+
+    def _pixel_y(self) -> float:
+        py = abs(self.pixelHeight())
+        return float(py) if py else 1e-3
 
     def mouseClickEvent(self, ev: Any) -> None:
         if ev.button() != Qt.MouseButton.LeftButton:
@@ -420,20 +468,52 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         if ev.button() != Qt.MouseButton.LeftButton:
             ev.ignore()
             return
+        down = ev.buttonDownPos()
         if ev.isStart():
-            s, part = self.span_at(ev.buttonDownPos().x(), self._pixel_s())
-            if s is None or self.is_header:
+            self._drag_start_x = down.x()
+            mods = Qt.KeyboardModifier(ev.modifiers())
+            key = self.key_at(down.x(), down.y(), self._pixel_s(), self._pixel_y())
+            s, part = self.span_at(down.x(), self._pixel_s())
+            if key is not None:
+                self._drag_mode, self._key_moved, self._drag_key = "key", (False, False), key
+                self.sigKeyDragStarted.emit(self, key.index)
+            elif s is not None and not self.is_header:
+                self._drag_mode = "clip"
+                self.sigDragStarted.emit(self, s.clip_id, part)
+            elif mods & Qt.KeyboardModifier.ShiftModifier:
+                self._drag_mode = "band"  # Shift+drag on empty space: rubber-band selection
+            else:
+                self._drag_mode = ""
                 ev.ignore()  # the view box pans instead
                 return
-            self._drag_start_x = ev.buttonDownPos().x()
-            self.sigDragStarted.emit(self, s.clip_id, part)
         ev.accept()
-        self.sigDragged.emit(ev.pos().x() - self._drag_start_x)
+        pos, mode = ev.pos(), self._drag_mode
+        if mode == "band":
+            self.sigBand.emit(QPointF(down), QPointF(pos), ev.modifiers(), ev.isFinish())
+        elif mode == "key":
+            across = self._key_moved[0] or abs(pos.x() - down.x()) >= KEY_DEAD_PX * self._pixel_s()
+            up = self._key_moved[1] or abs(pos.y() - down.y()) >= KEY_DEAD_PX * self._pixel_y()
+            self._key_moved = (across, up)
+            key = self._drag_key
+            start_y = self.weight_y(key.weight) if key is not None else down.y()
+            weight = self.y_weight(start_y + pos.y() - down.y()) if up else None
+            self.sigKeyDragged.emit(pos.x() - down.x() if across else 0.0, weight)
+            if ev.isFinish():
+                self.sigKeyDragFinished.emit()
+        elif mode == "clip":
+            self.sigDragged.emit(pos.x() - self._drag_start_x)
+            if ev.isFinish():
+                self.sigDragFinished.emit()
         if ev.isFinish():
-            self.sigDragFinished.emit()
+            self._drag_mode = ""
 
     def hoverEvent(self, ev: Any) -> None:
         if ev.isExit():
+            return
+        key = self.key_at(ev.pos().x(), ev.pos().y(), self._pixel_s(), self._pixel_y())
+        if key is not None:
+            self.setToolTip(f"{key.name} {key.weight:.2f} at {key.t:.3f} s: drag to move it")
+            self.setCursor(Qt.CursorShape.SizeAllCursor)
             return
         s, part = self.span_at(ev.pos().x(), self._pixel_s())
         if s is None:

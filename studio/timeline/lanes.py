@@ -17,13 +17,21 @@ import numpy as np
 
 from studio.core.ids import next_id
 from studio.core.time import TimeExpr
-from studio.edit import Command, InsertClip, Macro, ResizeClip, SetClipField
+from studio.edit import Command, InsertClip, Macro, MoveKey, ResizeClip, SetClipField, SetKey
 from studio.engine.library import MotionLibrary
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.temporal import solve_move
 from studio.model.content import ID_PREFIX, AnimationContent
 from studio.model.kinds import TrackKind
-from studio.model.project import Clip, ExpressionKey, Project, Track, VisemeKey, track_id
+from studio.model.project import (
+    Clip,
+    EmotionKey,
+    ExpressionKey,
+    Project,
+    Track,
+    VisemeKey,
+    track_id,
+)
 from studio.model.schedule import Schedule
 
 
@@ -47,6 +55,17 @@ class ClipSpan:
     words: list[tuple[str, float, float]] = field(default_factory=list)
 
 
+@dataclass(frozen=True)
+class KeyPoint:
+    """A key drawn on a key lane: its index in the track's keys, the curve it is on, its time
+    (project seconds) and its weight (or an emotion's intensity), 0-1."""
+
+    index: int
+    name: str
+    t: float
+    weight: float
+
+
 @dataclass
 class LaneContent:
     """A lane's clips sorted by start (with the running maximum of their ends, so that the
@@ -58,6 +77,7 @@ class LaneContent:
     starts: list[float] = field(default_factory=list)
     max_end: list[float] = field(default_factory=list)
     curves: dict[str, list[tuple[float, float]]] = field(default_factory=dict)
+    keys: list[KeyPoint] = field(default_factory=list)
     start_arr: np.ndarray = field(default_factory=lambda: np.empty(0), compare=False, repr=False)
     end_arr: np.ndarray = field(default_factory=lambda: np.empty(0), compare=False, repr=False)
     fancy: np.ndarray = field(
@@ -139,9 +159,36 @@ def lane_content(project: Project, schedule: Schedule, track: Track) -> LaneCont
         else:
             name, weight = str(key.emotion), key.intensity
         content.curves.setdefault(name, []).append((t, weight))
+        content.keys.append(KeyPoint(i, name, t, weight))
     for points in content.curves.values():
         points.sort()
     return content
+
+
+def key_drag_command(
+    project: Project, track_id: str, index: int, delta_s: float, weight: float | None
+) -> Command | None:
+    """Dragging key `index` of `track_id` by `delta_s` seconds and (unless None) to `weight`:
+    MoveKey, a SetKey of the key with the new weight (an emotion key's intensity), both in one
+    Macro, or None when neither changed."""
+    key = project.track(track_id).keys[index]
+    commands: list[Command] = []
+    if weight is not None:
+        weight = round(min(1.0, max(0.0, weight)), 3)
+        if isinstance(key, EmotionKey):
+            if abs(weight - key.intensity) > 1e-9:
+                commands.append(SetKey(track_id, dataclasses.replace(key, intensity=weight)))
+        elif abs(weight - key.weight) > 1e-9:
+            commands.append(SetKey(track_id, dataclasses.replace(key, weight=weight)))
+    delta_s = round(delta_s, 6)
+    if abs(delta_s) > 1e-9:
+        # After the SetKey (which replaces the key in place, at the same index).
+        commands.append(MoveKey(track_id, index, delta_s))
+    if not commands:
+        return None
+    if len(commands) == 1:
+        return commands[0]
+    return Macro(f"Move key {index} of {track_id}", commands)
 
 
 def header_content(project: Project, schedule: Schedule, character_id: str) -> LaneContent:

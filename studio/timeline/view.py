@@ -5,31 +5,53 @@ drop an animation from the library).
 The view only reads the project. A drag is live on screen (a ghost item) and becomes ONE command
 on release: `solve_move` for a move (so related clips follow), ResizeClip for an edge, loops for
 Shift+end edge. The view hands every command to its `push` callable (the session's).
+
+Shift+drag on empty space draws a rubber band (`band`, in view coordinates) and selects the
+clips whose blocks it touches (Ctrl+Shift: adds them to the selection). On a viseme or
+expression lane a key's point can be dragged: across in time, up and down in weight (the curve
+plots weight 0 at the bottom of the lane's block, 1 at its top); it is previewed on the lane and
+becomes one command on release (`key_drag_command`: MoveKey, SetKey, or both in a Macro).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, Protocol
 
 import pyqtgraph as pg
 from PySide6.QtCore import QMimeData, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent, QKeyEvent, QPalette
-from PySide6.QtWidgets import QApplication, QWidget
+from PySide6.QtGui import (
+    QBrush,
+    QDragEnterEvent,
+    QDragMoveEvent,
+    QDropEvent,
+    QKeyEvent,
+    QPalette,
+)
+from PySide6.QtWidgets import QApplication, QGraphicsRectItem, QWidget
 
 from studio.edit import Command, InsertClip, Macro, RemoveClip
 from studio.engine.library import MotionLibrary
 from studio.engine.registration import find_conflicts
 from studio.model.project import Clip, Project
 from studio.model.schedule import Schedule
-from studio.timeline.items import GhostItem, LaneItem, LinksItem, cosmetic_pen, palette_colour
+from studio.timeline.items import (
+    LANE_FILL,
+    GhostItem,
+    LaneItem,
+    LinksItem,
+    cosmetic_pen,
+    palette_colour,
+)
 from studio.timeline.lanes import (
     Lane,
     LaneContent,
     drop_command,
     header_content,
+    key_drag_command,
     lane_content,
     layout_lanes,
     move_command,
@@ -52,6 +74,7 @@ class EditTarget(Protocol):
     @property
     def library(self) -> MotionLibrary: ...
     def push(self, command: Command) -> bool: ...
+    def select(self, clip_ids: Iterable[str]) -> None: ...
 
 
 class TimeAxis(pg.AxisItem):  # type: ignore[misc]
@@ -92,6 +115,17 @@ class _Drag:
     snaps: list[float] = dataclasses.field(default_factory=list)
 
 
+@dataclasses.dataclass
+class _KeyDrag:
+    track_id: str
+    index: int
+    row: int
+    t_s: float  # where the key was (project seconds)
+    weight: float  # and its weight
+    delta_s: float = 0.0
+    new_weight: float | None = None  # None: unchanged
+
+
 class TimelineView(pg.GraphicsView):  # type: ignore[misc]
     """The multi-track timeline of a session's project."""
 
@@ -111,6 +145,7 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
         self.items: list[LaneItem] = []
         self.conflicts: dict[str, str] = {}
         self._drag: _Drag | None = None
+        self._key_drag: _KeyDrag | None = None
         self._clipboard: list[tuple[str, Clip]] = []
         self.time_axis = TimeAxis("top")
         self.lane_axis = LaneAxis("left")
@@ -135,7 +170,12 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
         self.playhead.sigPositionChangeFinished.connect(
             lambda line: self._on_playhead(line.value())
         )
-        for item in (self.ghost, self.links, self.playhead):
+        self.band = QGraphicsRectItem()  # the rubber band, in view coordinates
+        self.band.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Highlight), 1.0))
+        self.band.setBrush(QBrush(palette_colour(QPalette.ColorRole.Highlight, 60)))
+        self.band.setZValue(15)
+        self.band.setVisible(False)
+        for item in (self.ghost, self.links, self.playhead, self.band):
             self.plot.addItem(item, ignoreBounds=True)
         self.setAcceptDrops(True)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
@@ -158,6 +198,10 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
                 item.sigDragged.connect(self.update_drag)
                 item.sigDragFinished.connect(self.finish_drag)
                 item.sigEmptyClicked.connect(lambda: self.select([]))
+                item.sigBand.connect(self._on_band)
+                item.sigKeyDragStarted.connect(self._on_key_drag_started)
+                item.sigKeyDragged.connect(self.update_key_drag)
+                item.sigKeyDragFinished.connect(self.finish_key_drag)
                 self.plot.addItem(item, ignoreBounds=True)
                 self.items.append(item)
             self.lanes = lanes
@@ -336,6 +380,89 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
             self.message.emit(why)
         return command
 
+    # -- rubber-band selection ----------------------------------------------------------
+    def _on_band(self, a: QPointF, b: QPointF, modifiers: Any, finished: bool) -> None:
+        if finished:
+            self.finish_band(a, b, Qt.KeyboardModifier(modifiers))
+        else:
+            self.update_band(a, b)
+
+    def update_band(self, a: QPointF, b: QPointF) -> None:
+        """Show the rubber band from `a` to `b` (view coordinates: seconds, rows)."""
+        self.band.setRect(QRectF(a, b).normalized())
+        self.band.setVisible(True)
+
+    def finish_band(
+        self, a: QPointF, b: QPointF, modifiers: Qt.KeyboardModifier | None = None
+    ) -> frozenset[str]:
+        """Select the clips whose blocks the band from `a` to `b` touches (with Ctrl: add them
+        to the selection); the new selection."""
+        self.band.setVisible(False)
+        mods = QApplication.keyboardModifiers() if modifiers is None else modifiers
+        ids = self.clips_in(QRectF(a, b).normalized())
+        if mods & Qt.KeyboardModifier.ControlModifier:
+            ids |= self.selection
+        self.select(frozenset(ids))
+        self.session.select(self.selection)
+        return self.selection
+
+    def clips_in(self, rect: QRectF) -> set[str]:
+        """The clips whose blocks intersect `rect` (view coordinates)."""
+        t0, t1 = rect.left(), rect.right()
+        top, bottom = rect.top(), rect.bottom()
+        ids: set[str] = set()
+        for item in self.items:
+            block_top = item.row + (1 - LANE_FILL) / 2
+            if bottom < block_top or top > block_top + LANE_FILL:
+                continue
+            content = item.content
+            for i in content.visible(t0, t1):
+                s = content.spans[i]
+                if s.start_s <= t1 and s.end_s >= t0:
+                    ids.add(s.clip_id)
+        return ids
+
+    # -- dragging keys: live on the lane, one command on release ----------------------
+    def _on_key_drag_started(self, item: LaneItem, index: int) -> None:
+        track_id = self.lanes[item.row].track_id
+        if track_id is not None:
+            self.start_key_drag(track_id, index)
+
+    def start_key_drag(self, track_id: str, index: int) -> None:
+        row = self.lane_of(track_id)
+        key = next(k for k in self.items[row].content.keys if k.index == index)
+        self._key_drag = _KeyDrag(track_id, index, row, key.t, key.weight)
+
+    def update_key_drag(self, delta_s: float, weight: float | None = None) -> None:
+        """Show the dragged key `delta_s` seconds from where it was and (unless None) at
+        `weight`."""
+        drag = self._key_drag
+        if drag is None:
+            return
+        drag.delta_s = float(delta_s)
+        drag.new_weight = None if weight is None else min(1.0, max(0.0, float(weight)))
+        item = self.items[drag.row]
+        shown = drag.weight if drag.new_weight is None else drag.new_weight
+        item.key_preview = (drag.index, drag.t_s + drag.delta_s, shown)
+        item.update()
+
+    def _end_key_preview(self, drag: _KeyDrag) -> None:
+        if drag.row < len(self.items):
+            self.items[drag.row].key_preview = None
+            self.items[drag.row].update()
+
+    def finish_key_drag(self) -> bool:
+        """Turn the key drag into one command and push it; False if nothing changed or
+        refused."""
+        drag, self._key_drag = self._key_drag, None
+        if drag is None:
+            return False
+        self._end_key_preview(drag)
+        command = key_drag_command(
+            self.session.project, drag.track_id, drag.index, drag.delta_s, drag.new_weight
+        )
+        return command is not None and self.session.push(command)
+
     # -- keys -------------------------------------------------------------------------
     def keyPressEvent(self, ev: QKeyEvent) -> None:
         key, mods = ev.key(), ev.modifiers()
@@ -348,6 +475,9 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
         elif key == Qt.Key.Key_Escape and self._drag is not None:
             self._drag = None
             self.ghost.set_rects([])
+        elif key == Qt.Key.Key_Escape and self._key_drag is not None:
+            drag, self._key_drag = self._key_drag, None
+            self._end_key_preview(drag)
         else:
             super().keyPressEvent(ev)
 

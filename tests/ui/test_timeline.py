@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt
+from PySide6.QtCore import QMimeData, QPoint, QPointF, QRectF, Qt
 from PySide6.QtGui import QDropEvent
 from pytestqt.qtbot import QtBot
 
@@ -163,3 +163,117 @@ def test_conflicts_show_with_the_joints(qtbot: QtBot) -> None:
 def test_repaint_draws_clips(view: TimelineView) -> None:
     image = view.grab().toImage()
     assert image.width() > 0
+
+
+class FakeDrag:
+    """What LaneItem.mouseDragEvent reads of pyqtgraph's MouseDragEvent (view coordinates)."""
+
+    def __init__(
+        self,
+        down: QPointF,
+        pos: QPointF,
+        mods: Qt.KeyboardModifier = Qt.KeyboardModifier.NoModifier,
+        start: bool = False,
+        finish: bool = False,
+    ) -> None:
+        self._down, self._pos, self._mods = down, pos, mods
+        self._start, self._finish = start, finish
+        self.accepted = False
+
+    def button(self) -> Qt.MouseButton:
+        return Qt.MouseButton.LeftButton
+
+    def buttonDownPos(self) -> QPointF:
+        return self._down
+
+    def pos(self) -> QPointF:
+        return self._pos
+
+    def modifiers(self) -> Qt.KeyboardModifier:
+        return self._mods
+
+    def isStart(self) -> bool:
+        return self._start
+
+    def isFinish(self) -> bool:
+        return self._finish
+
+    def accept(self) -> None:
+        self.accepted = True
+
+    def ignore(self) -> None:
+        self.accepted = False
+
+
+def drag(item: object, a: QPointF, b: QPointF, mods: Qt.KeyboardModifier) -> list[FakeDrag]:
+    """Press at `a`, move half way, release at `b`: the events the item got."""
+    mid = (a + b) / 2
+    events = [
+        FakeDrag(a, a, mods, start=True),
+        FakeDrag(a, mid, mods),
+        FakeDrag(a, b, mods, finish=True),
+    ]
+    for ev in events:
+        item.mouseDragEvent(ev)  # type: ignore[attr-defined]
+    return events
+
+
+def test_shift_drag_on_empty_space_selects_with_a_rubber_band(view: TimelineView) -> None:
+    session = view.session
+    empty = view.items[view.lane_of("john/upper_body")]
+    a = QPointF(0.5, empty.row + 0.5)
+    # A plain drag on empty space is left to the view box (it pans).
+    plain = FakeDrag(a, a, start=True)
+    empty.mouseDragEvent(plain)
+    assert not plain.accepted and not view.band.isVisible()
+    # Shift: a band from upper body down into the right arm's lane takes c2, not c1 above.
+    shift = Qt.KeyboardModifier.ShiftModifier
+    b = QPointF(1.2, view.lane_of("john/right_arm") + 0.5)
+    empty.mouseDragEvent(FakeDrag(a, a, shift, start=True))
+    empty.mouseDragEvent(FakeDrag(a, b, shift))
+    assert view.band.isVisible() and view.band.rect() == QRectF(a, b)  # view coordinates
+    assert view.band.pen().isCosmetic()
+    empty.mouseDragEvent(FakeDrag(a, b, shift, finish=True))
+    assert not view.band.isVisible()
+    assert session.selection == {"c2"} and view.selection == {"c2"}
+    # Ctrl+Shift adds: a band up into the lower body's lane takes c1 as well.
+    ctrl_shift = Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.ControlModifier
+    drag(empty, a, QPointF(0.8, view.lane_of("john/lower_body") + 0.5), ctrl_shift)
+    assert session.selection == {"c1", "c2"}
+    # Shift alone replaces.
+    drag(empty, a, QPointF(0.8, view.lane_of("john/lower_body") + 0.5), shift)
+    assert session.selection == {"c1"}
+    assert session.stack.count() == 0  # selecting is not an edit
+
+
+def test_dragging_an_expression_key_moves_it_in_time_and_weight(view: TimelineView) -> None:
+    session = view.session
+    before = to_bytes(session.project)
+    item = view.items[view.lane_of("john/expression")]
+    (key,) = item.content.keys
+    assert (key.index, key.t, key.weight) == (0, pytest.approx(1.0), pytest.approx(0.6))
+    a = QPointF(key.t, item.weight_y(key.weight))
+    b = QPointF(key.t + 0.5, item.weight_y(0.9))
+    item.mouseDragEvent(FakeDrag(a, a, start=True))
+    item.mouseDragEvent(FakeDrag(a, (a + b) / 2))
+    assert item.key_preview == (0, pytest.approx(1.25), pytest.approx(0.75))  # live on the lane
+    assert to_bytes(session.project) == before  # nothing changed yet
+    item.mouseDragEvent(FakeDrag(a, b, finish=True))  # the release: one command
+    assert session.stack.count() == 1
+    moved_key = session.project.track("john/expression").keys[0]
+    assert moved_key.time.offset_s == pytest.approx(1.5)
+    assert moved_key.weight == pytest.approx(0.9)
+    assert session.schedule.key_times[("john/expression", 0)] == pytest.approx(1.5)
+    assert view.items[view.lane_of("john/expression")].key_preview is None
+    moved = to_bytes(session.project)
+    session.stack.undo()
+    assert to_bytes(session.project) == before
+    session.stack.redo()
+    assert to_bytes(session.project) == moved
+    # A drag only across is a MoveKey alone, the weight untouched.
+    view.start_key_drag("john/expression", 0)
+    view.update_key_drag(-0.25)
+    assert view.finish_key_drag()
+    key_now = session.project.track("john/expression").keys[0]
+    assert key_now.time.offset_s == pytest.approx(1.25) and key_now.weight == pytest.approx(0.9)
+    assert session.stack.undoText().startswith("Move key 0")
