@@ -204,3 +204,25 @@ def test_the_preview_dock_shows_the_scene_at_the_playhead(window: QuietWindow) -
     after_img = panel.image.pixmap().toImage()
     after = np.array([after_img.pixel(x, 40) for x in range(after_img.width())])
     assert (before != after).any()  # the preview follows the playhead: the scene moved
+
+
+def test_the_director_panel_lists_points_and_keys_what_a_character_feels(
+    window: QuietWindow,
+) -> None:
+    from studio.model.project import EmotionKey
+
+    panel = window.director
+    window.session.set_playhead(2.0)
+    panel.show_now()
+    rows = [panel.points.topLevelItem(i).text(0) for i in range(panel.points.topLevelItemCount())]
+    assert rows == ["character john", "scenery scenery"]  # highest priority first
+    before = to_bytes(window.project)
+    panel.feel_what.setCurrentText("pride")
+    panel.feel_how.setValue(0.9)
+    assert panel.key_emotion()
+    keys = [k for k in window.project.track("john/expression").keys if isinstance(k, EmotionKey)]
+    assert [(k.emotion.value, k.intensity) for k in keys] == [("pride", 0.9)]
+    top = panel.points.topLevelItem(0)
+    assert "pride" in top.text(2)
+    window.session.stack.undo()
+    assert to_bytes(window.project) == before
