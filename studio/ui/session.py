@@ -112,9 +112,18 @@ class Session(QObject):
 
     @property
     def schedule(self) -> Schedule:
-        """The project's resolved times, recomputed after each change."""
+        """The project's resolved times, recomputed after each change, with the speech timed as
+        synthesised (through the speech cache, so unchanged lines cost a lookup), as `studio
+        info` times it."""
         if self._schedule is None:
-            self._schedule = resolve(self._project)
+            timings = None
+            try:
+                from studio.speech.project_speech import speak_project, timings_of
+
+                timings = timings_of(self._project, speak_project(self._project))
+            except Exception:  # no voice, no engine: the schedule estimates the speech instead
+                timings = None
+            self._schedule = resolve(self._project, timings)
         return self._schedule
 
     def replace(self, project: Project, path: Path | None, library: MotionLibrary) -> None:

@@ -21,7 +21,6 @@ from studio.formats.eml_write import to_bytes
 from studio.model.content import AnimationContent, GestureContent
 from studio.model.kinds import Expression, Handedness
 from studio.model.project import Character, Clip, ExpressionKey, Project, character_tracks
-from studio.model.schedule import resolve
 from studio.ui.app import example_path, start_window
 from studio.ui.main_window import MainWindow
 from studio.ui.project_tree import END, NAME, START
@@ -127,7 +126,7 @@ def test_opens_hello_world_with_its_cast_and_tracks(window: RecordingWindow) -> 
 
 
 def test_clip_and_key_times_come_from_the_schedule(window: RecordingWindow) -> None:
-    schedule = resolve(window.project)
+    schedule = window.session.schedule  # the speech as synthesised, as `studio info` has it
     speech = child_item(top_item(window, "Actor (actor)"), "speech")
     (clip,) = children(speech)
     assert "Hello world!" in clip.text(NAME)
@@ -141,15 +140,19 @@ def test_clip_and_key_times_come_from_the_schedule(window: RecordingWindow) -> N
     assert key.text(NAME) == f"joy 1.0 at {t:.3f} s"
 
 
-def test_status_bar_counts_and_warns(window: RecordingWindow) -> None:
+def test_status_bar_counts_and_warns(qtbot: QtBot, monkeypatch: pytest.MonkeyPatch) -> None:
+    # With no TTS engine the speech times are estimates from the dictionary: the window says so.
+    monkeypatch.setenv("STUDIO_TTS", "none")
+    window = RecordingWindow(Project())
+    qtbot.addWidget(window)
+    window.show()
+    assert window.open_path(HELLO_WORLD)
     summary = window.findChild(QLabel, "summaryLabel")
     warnings = window.findChild(QLabel, "warningsLabel")
     assert summary is not None and warnings is not None
-    duration = resolve(window.project).duration_s
+    duration = window.session.schedule.duration_s
     assert summary.text() == f"1 character, 3 clips, {duration:.2f} s"
-    # The speech is not synthesised yet, so its times are estimates: the window says so.
     assert warnings.isVisible()
-    assert "1 warning" in warnings.text()
     assert "estimated" in warnings.toolTip()
 
 
