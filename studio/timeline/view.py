@@ -183,6 +183,13 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
         self.zoom_to_fit()
 
     # -- building what is shown -------------------------------------------------------
+    def set_collapsed(self, collapsed: bool) -> None:
+        """Show each character as one header row (all its clips on it), or its tracks."""
+        ids = frozenset(c.id for c in self.session.project.characters) if collapsed else frozenset()
+        if ids != self.collapsed:
+            self.collapsed = ids
+            self.rebuild()
+
     def rebuild(self) -> None:
         """Lay the lanes out again and refresh every lane's clips (after any change)."""
         project, schedule = self.session.project, self.session.schedule

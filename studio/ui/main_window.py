@@ -270,6 +270,10 @@ class MainWindow(FileActions, QMainWindow):
         edit_menu.addAction(self.prefs_action)
         view_menu = bar.addMenu("&View")
         view_menu.addAction(self.fit_action)
+        self.collapse_action = view_menu.addAction("&Collapse Character Lanes")
+        self.collapse_action.setCheckable(True)
+        self.collapse_action.setToolTip("Show each character as one row with all its clips")
+        self.collapse_action.toggled.connect(self.timeline.set_collapsed)
         view_menu.addSeparator()
         for dock in self.docks.values():
             view_menu.addAction(dock.toggleViewAction())

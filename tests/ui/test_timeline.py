@@ -277,3 +277,16 @@ def test_dragging_an_expression_key_moves_it_in_time_and_weight(view: TimelineVi
     key_now = session.project.track("john/expression").keys[0]
     assert key_now.time.offset_s == pytest.approx(1.25) and key_now.weight == pytest.approx(0.9)
     assert session.stack.undoText().startswith("Move key 0")
+
+
+def test_collapsing_character_lanes_from_the_view_menu(qtbot: QtBot) -> None:
+    from studio.ui.main_window import MainWindow
+    from tests.conftest import EXAMPLES
+
+    window = MainWindow(eml.read(EXAMPLES / "walk_and_wave.eml").project)
+    qtbot.addWidget(window)
+    rows = len(window.timeline.lanes)
+    window.collapse_action.setChecked(True)
+    assert len(window.timeline.lanes) < rows and window.timeline.collapsed == {"john"}
+    window.collapse_action.setChecked(False)
+    assert len(window.timeline.lanes) == rows
