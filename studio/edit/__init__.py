@@ -19,8 +19,10 @@ from studio.edit.clips import (
 )
 from studio.edit.keys import MoveKey, RemoveKey, SetKey
 from studio.edit.structure import (
+    AddMotion,
     AddRelation,
     RemoveRelation,
+    SetMeta,
     SetRegistration,
     SetSettings,
     SetTitle,
@@ -28,6 +30,7 @@ from studio.edit.structure import (
 
 __all__ = [
     "AddCharacter",
+    "AddMotion",
     "AddProp",
     "AddRelation",
     "Change",
@@ -46,6 +49,7 @@ __all__ = [
     "SetClipField",
     "SetContentField",
     "SetKey",
+    "SetMeta",
     "SetPropField",
     "SetRegistration",
     "SetSettings",

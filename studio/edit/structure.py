@@ -1,5 +1,5 @@
 """Edits of what ties the project together: relations between clips, registration table
-overrides, and the head (title, settings).
+overrides, the head (title, settings, meta entries) and the imported animations it lists.
 """
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from studio.edit.base import Change, Command, change, check_index, check_range, 
 from studio.model.allen import AllenRelation
 from studio.model.content import AnimationContent
 from studio.model.kinds import TrackKind, VisemeSet
-from studio.model.project import Project, Relation, Settings, VisemeKey
+from studio.model.project import MotionRef, Project, Relation, Settings, VisemeKey
 
 REGISTRATION_VALUES = (0, 1, 2)
 """A joint's registration: 0 free, 1 used, 2 held (two clips holding one joint conflict)."""
@@ -190,3 +190,55 @@ class SetSettings(Command):
         # The viseme set decides how viseme tracks draw their keys.
         visemes = [t.id for t in project.tracks if t.kind is TrackKind.VISEME]
         return Change(tracks=frozenset(visemes), head=True)
+
+
+class SetMeta(Command):
+    """Sets the head's meta entry `name` to `content`, or removes it when `content` is None
+    (the director's rules override is one: `director_rules`)."""
+
+    def __init__(self, name: str, content: str | None, label: str = "") -> None:
+        self.name, self.content = name, content
+        self._label = label
+        self._old: str | None = None
+
+    @property
+    def label(self) -> str:
+        return self._label or f"Set {self.name}"
+
+    def do(self, project: Project) -> Change:
+        check_text(self.name, "the meta entry's name")
+        self._old = project.meta.get(self.name)
+        self._put(project, self.content)
+        return Change(head=True)
+
+    def undo(self, project: Project) -> Change:
+        self._put(project, self._old)
+        return Change(head=True)
+
+    def _put(self, project: Project, content: str | None) -> None:
+        if content is None:
+            project.meta.pop(self.name, None)
+        else:
+            project.meta[self.name] = content
+
+
+class AddMotion(Command):
+    """Lists an imported animation in the project (its motion file is written beside it)."""
+
+    def __init__(self, ref: MotionRef) -> None:
+        self.ref = ref
+
+    @property
+    def label(self) -> str:
+        return f"Import animation {self.ref.name}"
+
+    def do(self, project: Project) -> Change:
+        check_text(self.ref.name, "the animation's name")
+        if any(m.name == self.ref.name for m in project.motions):
+            raise ValueError(f"the project already has an animation '{self.ref.name}'")
+        project.motions.append(self.ref)
+        return Change(structure=True)
+
+    def undo(self, project: Project) -> Change:
+        project.motions.remove(self.ref)
+        return Change(structure=True)

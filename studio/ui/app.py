@@ -215,11 +215,10 @@ class FileActions(QMainWindow):
     def _place_imported(self, source: Path, imported: Any) -> bool:
         from studio.core.atomic import atomic_write_bytes
         from studio.core.ids import unique_id
-        from studio.edit import Command, Macro
+        from studio.edit import AddMotion, Command, Macro
         from studio.engine.motion_json import motion_to_json
         from studio.model.project import MotionRef
         from studio.timeline.lanes import drop_command, layout_lanes
-        from studio.ui.session import AddMotion
 
         if not imported.motions:
             self._show_error(

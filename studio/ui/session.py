@@ -19,32 +19,11 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from studio.edit import Change, Command
 from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.motion import Motion
-from studio.model.project import MotionRef, Project
+from studio.model.project import Project
 from studio.model.schedule import Schedule, resolve
 
 EDIT_ERRORS = (ValueError, KeyError, TypeError)
 """What a command's do() raises when the edit is refused (it then changed nothing)."""
-
-
-class AddMotion(Command):
-    """Adds an imported animation to the project's motion list (and the session's library)."""
-
-    def __init__(self, ref: MotionRef) -> None:
-        self.ref = ref
-
-    @property
-    def label(self) -> str:
-        return f"Import animation {self.ref.name}"
-
-    def do(self, project: Project) -> Change:
-        if any(m.name == self.ref.name for m in project.motions):
-            raise ValueError(f"the project already has an animation '{self.ref.name}'")
-        project.motions.append(self.ref)
-        return Change(structure=True)
-
-    def undo(self, project: Project) -> Change:
-        project.motions.remove(self.ref)
-        return Change(structure=True)
 
 
 class _UndoEntry(QUndoCommand):

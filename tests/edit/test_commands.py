@@ -11,6 +11,7 @@ import pytest
 from studio.core.time import TimeExpr
 from studio.edit import (
     AddCharacter,
+    AddMotion,
     AddProp,
     AddRelation,
     Change,
@@ -29,6 +30,7 @@ from studio.edit import (
     SetClipField,
     SetContentField,
     SetKey,
+    SetMeta,
     SetPropField,
     SetRegistration,
     SetSettings,
@@ -44,6 +46,7 @@ from studio.model.project import (
     Character,
     Clip,
     ExpressionKey,
+    MotionRef,
     Project,
     Prop,
     Relation,
@@ -393,6 +396,24 @@ def test_title_and_settings(project: Project) -> None:
     refused(project, SetSettings(Settings(0.0)), ValueError)
     # Mary's viseme key "o" is not an MPEG-4 viseme.
     refused(project, SetSettings(Settings(30.0, VisemeSet.MPEG4)), ValueError)
+
+
+def test_meta_entries_set_replace_and_remove(project: Project) -> None:
+    change = exercise(project, SetMeta("director_rules", '{"emotion_threshold": 0.5}'))
+    assert project.meta["director_rules"] == '{"emotion_threshold": 0.5}' and change.head
+    exercise(project, SetMeta("director_rules", "{}"))
+    assert project.meta["director_rules"] == "{}"
+    exercise(project, SetMeta("director_rules", None))
+    assert "director_rules" not in project.meta
+    refused(project, SetMeta(" ", "x"), ValueError)
+
+
+def test_add_motion_lists_an_imported_animation_once(project: Project) -> None:
+    ref = MotionRef("cmu_walk", "hello.assets/cmu_walk.motion.json")
+    exercise(project, AddMotion(ref))
+    assert project.motions == [ref]
+    refused(project, AddMotion(MotionRef("cmu_walk", "other.motion.json")), ValueError)
+    refused(project, AddMotion(MotionRef("", "x.motion.json")), ValueError)
 
 
 # -- macros and changes ----------------------------------------------------------------------
