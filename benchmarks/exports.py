@@ -12,12 +12,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from studio.cli.engine_cmds import evaluator_for, load_spoken
 from studio.core.atomic import atomic_write_bytes
 from studio.core.time import TimeExpr
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.edit.base import Command
 from studio.formats import eml
+from studio.formats.spoken import evaluator_for, load_spoken
 from studio.formats.vrml_export import build_world
 from studio.formats.vrml_writer import write_vrml
 from studio.model.content import AnimationContent, SpeechContent

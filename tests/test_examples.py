@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from studio.cli import main
-from studio.cli.engine_cmds import evaluator_for, load_spoken, pose_json
+from studio.cli.engine_cmds import pose_json
 from studio.engine.prop_motion import prop_transforms
 from studio.formats import eml
+from studio.formats.spoken import evaluator_for, load_spoken
 from studio.preview.png import decode_png
 from tests.conftest import EXAMPLES
 

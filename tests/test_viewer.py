@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 from studio.cli import main
-from studio.cli.engine_cmds import evaluator_for, load_spoken
 from studio.core.time import TimeExpr
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.engine import quaternion as quat
 from studio.formats import eml
+from studio.formats.spoken import evaluator_for, load_spoken
 from studio.formats.vrml_export import build_world
 from studio.formats.vrml_writer import SKY_COLOR
 from studio.model.content import AnimationContent, CameraShotContent

@@ -29,9 +29,10 @@ COMMANDS = (
 def _cmd_info(args: argparse.Namespace) -> int:
     from studio.engine.registration import find_conflicts
     from studio.formats import eml
+    from studio.formats.spoken import load_spoken
     from studio.model.summary import summarize, summary_text
 
-    result, speech, schedule = engine_cmds.load_spoken(args.file)
+    result, speech, schedule = load_spoken(args.file)
     extra = [p.format() for p in eml.warnings_of(result)] + speech.warnings
     conflicts = [
         {"a": c.a, "b": c.b, "joints": list(c.joints), "character": c.character}

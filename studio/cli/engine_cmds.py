@@ -16,30 +16,22 @@ from studio.core.time import TimeExpr, format_number
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.edit.base import Command
 from studio.engine import quaternion as quat
-from studio.engine.evaluate import Evaluator
 from studio.engine.library import builtin_library
 from studio.engine.registration import channel_for, registration_row
 from studio.formats import eml
 from studio.formats.eml_read import LoadResult
-from studio.gesture.player import GesturePlayer
+from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import AnimationContent
 from studio.model.kinds import TrackKind
 from studio.model.project import Character, Clip, Project, track_id
 from studio.model.schedule import Schedule, resolve
-from studio.speech.project_speech import ProjectSpeech, audio_commands, speak_project, timings_of
+from studio.speech.project_speech import ProjectSpeech, audio_commands
 
 Json = dict[str, Any]
 
 
 def _round(values: np.ndarray) -> list[float]:
     return [round(float(v), 6) for v in values]
-
-
-def evaluator_for(result: LoadResult, schedule: Schedule | None = None) -> Evaluator:
-    """The evaluator of a loaded project, gesture keys included."""
-    schedule = schedule or resolve(result.project)
-    player = GesturePlayer(result.project, schedule)
-    return Evaluator(result.project, result.library, schedule, procedural=player)
 
 
 def pose_json(result: LoadResult, t: float, schedule: Schedule | None = None) -> Json:
@@ -211,14 +203,6 @@ def _renamed(motion: Any, name: str) -> Any:
     import dataclasses
 
     return dataclasses.replace(motion, name=name)
-
-
-def load_spoken(path: str) -> tuple[LoadResult, ProjectSpeech, Schedule]:
-    """A project with its speech synthesised (through the cache) and its times resolved."""
-    result = eml.read(path)
-    speech = speak_project(result.project)
-    schedule = resolve(result.project, timings_of(result.project, speech))
-    return result, speech, schedule
 
 
 def speak_into(

@@ -63,7 +63,7 @@ def free_camera(scene: Scene) -> CameraView:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from studio.cli.engine_cmds import evaluator_for, load_spoken
+    from studio.formats.spoken import evaluator_for, load_spoken
 
     if args.video is None and (args.time is None or args.out is None):
         raise UsageError("studio render needs --time T and -o OUT.png (or --video OUT.mp4)")

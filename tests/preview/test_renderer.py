@@ -17,9 +17,9 @@ import pytest
 from numpy.typing import NDArray
 
 from studio.cli import main, render_cmd
-from studio.cli.engine_cmds import evaluator_for, load_spoken
 from studio.core.time import TimeExpr
 from studio.engine.evaluate import Evaluator
+from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import CameraShotContent
 from studio.model.kinds import CameraAngle, ShotDistance, TrackKind
 from studio.model.project import Character, Clip, Project, character_tracks
