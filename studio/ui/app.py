@@ -17,6 +17,7 @@ from PySide6.QtWidgets import QApplication, QMainWindow
 import studio
 from studio.core.errors import InputError
 from studio.formats import eml
+from studio.formats.exports import ExportReport, ExportRequest
 from studio.model.project import Project
 
 if TYPE_CHECKING:
@@ -63,8 +64,10 @@ class FileActions(QMainWindow):
     def _ask_recover(self, path: Path, autosave: Path) -> bool:
         return False
 
-    def _ask_export_path(self) -> Path | None:
+    def _ask_export(self, only: str | None = None) -> ExportRequest | None:
         return None
+
+    def _show_warnings(self, title: str, lines: list[str]) -> None: ...
 
     def _may_discard_changes(self) -> bool:
         return True
@@ -259,42 +262,32 @@ class FileActions(QMainWindow):
         )
         return ok
 
-    def _on_export(self) -> None:
-        target = self._ask_export_path()
-        if target is not None:
-            self.export_to(target)
+    def _on_export(self, only: str | None = None) -> None:
+        request = self._ask_export(only)
+        if request is not None:
+            self.export_to(request)
 
-    def export_to(self, target: Path) -> BackgroundJob | None:
-        """Export the saved project as VRML97 (and X3D beside it) through `studio export`."""
-        import argparse
-        import importlib
-
+    def export_to(self, request: ExportRequest) -> BackgroundJob | None:
+        """Save the project if it has changes, then write the formats `request` asks for in the
+        background; warnings are shown when it is done, and Cancel writes nothing."""
+        from studio.formats.exports import export_project
         from studio.ui.session import BackgroundJob
 
-        try:
-            export = importlib.import_module("studio.cli.export_cmd").cmd_export
-        except (ImportError, AttributeError):
-            self._show_error(
-                "Export", "Export is not available in this build (studio.cli.export_cmd)."
-            )
+        if self.job is not None and self.job.running:
+            self.say("Wait for the work in progress, or cancel it")
             return None
         if (self.session.path is None or not self.session.stack.isClean()) and not self.save():
             return None
         source = self.session.path
-        args = argparse.Namespace(
-            file=str(source),
-            vrml=str(target.with_suffix(".wrl")),
-            x3d=str(target.with_suffix(".x3d")),
-            bml=None,
-            dat=None,
-            fps=30.0,
-            bml_target=None,
-            character=None,
+        assert source is not None
+        first = request.targets()[0].name if request.targets() else source.name
+        job = BackgroundJob(
+            f"Exporting {first}",
+            lambda: export_project(source, request, cancelled=lambda: job.is_cancelled),
+            self,
         )
-        job = BackgroundJob(f"Exporting {target.name}", lambda: export(args), self)
-        wrl = target.with_suffix(".wrl")
         job.done.connect(self._job_over)
-        job.done.connect(lambda _r: self.say(f"Exported {wrl}"))
+        job.done.connect(self._exported)
         job.error.connect(self._job_over)
         job.error.connect(lambda e: self._job_failed("Cannot export", e))
         job.cancelled.connect(self._job_over)
@@ -302,6 +295,12 @@ class FileActions(QMainWindow):
         self._show_progress(job.title)
         job.start()
         return job
+
+    def _exported(self, report: ExportReport) -> None:
+        names = ", ".join(p.name for p, _n in report.written)
+        self.say(f"Exported {names}")
+        if report.warnings:
+            self._show_warnings(f"Exported {names}", report.warnings)
 
     def _show_progress(self, title: str) -> None:
         bar = getattr(self, "progress", None)

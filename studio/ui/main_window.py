@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 from studio import __version__
 from studio.edit import Change
 from studio.engine.library import MotionLibrary
+from studio.formats.exports import ExportRequest
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.model.summary import summarize
@@ -35,6 +36,7 @@ from studio.timeline.view import TimelineView
 from studio.ui.app import APP_NAME, FileActions, settings
 from studio.ui.composer_box import ComposerBox
 from studio.ui.director_panel import DirectorPanel
+from studio.ui.export_dialog import FORMATS
 from studio.ui.face_sliders import FaceSliders
 from studio.ui.library_dock import LibraryPanel
 from studio.ui.playback import Playback
@@ -215,7 +217,9 @@ class MainWindow(FileActions, QMainWindow):
         self.import_action = a(
             "&Import Animation…", "Ctrl+I", "Import a BVH, VRML or X3D animation"
         )
-        self.export_action = a("&Export…", "Ctrl+E", "Export the world (VRML97, X3D)")
+        self.export_action = a(
+            "&Export…", "Ctrl+E", "Export the world (VRML97, X3D), BML or lip-sync"
+        )
         self.quit_action = a("&Quit", "Ctrl+Q", "Close the studio")
         self.undo_action = a("&Undo", "Ctrl+Z", "Take back the last edit")
         self.redo_action = a("&Redo", "Ctrl+Shift+Z", "Make the edit taken back again")
@@ -241,7 +245,7 @@ class MainWindow(FileActions, QMainWindow):
             (self.save_action, self.save),
             (self.save_as_action, self.save_as),
             (self.import_action, self._on_import),
-            (self.export_action, self._on_export),
+            (self.export_action, lambda: self._on_export()),
             (self.quit_action, self.close),
             (self.delete_action, self.timeline.delete_selection),
             (self.fit_action, self.timeline.zoom_to_fit),
@@ -262,6 +266,14 @@ class MainWindow(FileActions, QMainWindow):
         file_menu.addActions([self.save_action, self.save_as_action])
         file_menu.addSeparator()
         file_menu.addActions([self.import_action, self.export_action])
+        export_menu = file_menu.addMenu("Export &As")
+        export_menu.setObjectName("exportMenu")
+        for key, (text, _suffix, tip) in FORMATS.items():
+            action = export_menu.addAction(text.split(" (")[0] + "…")
+            action.setToolTip(tip)
+            action.setObjectName(f"export {key}")
+            action.triggered.connect(lambda _c=False, k=key: self._on_export(k))
+        export_menu.setToolTipsVisible(True)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
         edit_menu = bar.addMenu("&Edit")
@@ -375,10 +387,20 @@ class MainWindow(FileActions, QMainWindow):
         )
         return Path(name) if name else None
 
-    def _ask_export_path(self) -> Path | None:
-        start = str(self.path.with_suffix(".wrl")) if self.path else self._start_folder()
-        name, _ = QFileDialog.getSaveFileName(self, "Export world", start, "VRML97 worlds (*.wrl)")
-        return Path(name) if name else None
+    def _ask_export(self, only: str | None = None) -> ExportRequest | None:
+        from studio.ui.export_dialog import ExportDialog
+
+        base = self.path if self.path else Path(self._start_folder()) / "untitled.wrl"
+        dialog = ExportDialog(self.project, base, settings(), only, self)
+        if dialog.exec() != ExportDialog.DialogCode.Accepted:
+            return None
+        return dialog.request()
+
+    def _show_warnings(self, title: str, lines: list[str]) -> None:
+        box = QMessageBox(QMessageBox.Icon.Warning, title, "\n".join(lines[:20]), parent=self)
+        if len(lines) > 20:
+            box.setDetailedText("\n".join(lines))
+        box.open()  # not modal: the studio goes on while the user reads
 
     def _ask_save_path(self) -> Path | None:
         start = str(self.path) if self.path else self._start_folder()
@@ -422,18 +444,21 @@ class MainWindow(FileActions, QMainWindow):
             " EML projects with speech, gesture, expression, camera, lights and music.",
         )
 
-    def _show_keys(self) -> None:
-        from studio.ui.shortcuts import KEYS
+    def keys_help_html(self) -> str:
+        from html import escape
 
-        lines = [f"{k}\t{v}" for k, v in KEYS.items()]
-        lines += [
-            "Ctrl+Z / Ctrl+Shift+Z\tundo / redo",
-            "Delete\tremove the selected clips",
-            "Drag a clip\tmove it (related clips follow); its edges trim",
-            "Shift+drag an end\tchange the loop count",
-            "Wheel\tzoom the timeline",
-        ]
-        QMessageBox.information(self, "Keys and mouse", "\n".join(lines))
+        from studio.ui.shortcuts import HELP
+
+        rows = "".join(
+            f"<tr><td><b>{escape(k)}</b></td><td>{escape(v)}</td></tr>" for k, v in HELP
+        )
+        return f"<table cellspacing=4>{rows}</table>"
+
+    def _show_keys(self) -> None:
+        box = QMessageBox(QMessageBox.Icon.NoIcon, "Keys and mouse", "", parent=self)
+        box.setTextFormat(Qt.TextFormat.RichText)
+        box.setText(self.keys_help_html())
+        box.open()
 
     def _show_preferences(self) -> None:
         stored = settings()

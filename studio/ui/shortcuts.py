@@ -16,16 +16,45 @@ from studio.ui.session import Session
 TICK_MS = 16
 MAX_SHUTTLE = 8.0
 
-KEYS = {
-    "Space": "play / pause",
-    "Home": "go to the start",
-    "End": "go to the end",
-    "J": "play backwards (again: faster)",
-    "K": "stop",
-    "L": "play forwards (again: faster)",
-    ",": "one frame back",
-    ".": "one frame on",
-}
+HELP = (
+    ("Space", "play / pause"),
+    ("Home / End", "go to the start / end"),
+    ("J / K / L", "play backwards / stop / play forwards (again: faster)"),
+    (", / .", "one frame back / on"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
+    ("Ctrl+S, Ctrl+Shift+S, Ctrl+O, Ctrl+N, Ctrl+Q", "save, save as, open, new, quit"),
+    ("Ctrl+I, Ctrl+E", "import an animation, export (the world, BML, lip-sync)"),
+    ("Ctrl+0", "zoom the timeline to fit"),
+    ("F1", "this list"),
+    ("Delete", "remove the selected clips"),
+    ("Ctrl+C / Ctrl+V", "copy the selected clips / paste them at the playhead"),
+    ("click, Ctrl/Shift+click", "select a clip, add to / take from the selection"),
+    (
+        "drag a clip",
+        "move it (and the selection); clips tied to it by relations follow; edges snap to clip"
+        " edges, words and the playhead (Alt: no snapping)",
+    ),
+    (
+        "drag a clip's edge",
+        "trim it; Shift+drag (or any drag of a looping clip's end) changes the loop count",
+    ),
+    ("wheel, drag empty space", "zoom, pan the timeline"),
+    (
+        "Shift+drag empty space",
+        "rubber band: selects every clip whose block it touches; Ctrl+Shift+drag adds them to"
+        " the selection",
+    ),
+    (
+        "drag a key (viseme / expression lanes)",
+        "across: move it in time; up / down: its weight (an emotion's intensity), 0 at the"
+        " bottom of the lane's block, 1 at the top. Each direction starts changing only after"
+        " 3 px, so a drag in time keeps the weight. Shown live; on release one undo step (the"
+        " time move and the new weight together); Esc cancels",
+    ),
+    ("drag the playhead", "scrub"),
+    ("Enter (composer)", "compose the sentence at the playhead; Up / Down walk the history"),
+)
+"""Every key and mouse gesture, as Help ▸ Keys and Mouse and docs/studio.md list them."""
 
 
 class Transport(QObject):

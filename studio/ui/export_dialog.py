@@ -1,0 +1,145 @@
+"""File ▸ Export: which formats (VRML97 world, X3D, BML for another character engine, a MOHO
+lip-sync switch file), where, at what frame rate; the choices are kept between runs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPushButton,
+    QSpinBox,
+    QVBoxLayout,
+    QWidget,
+)
+
+from studio.formats.exports import BML_TARGETS, ExportRequest
+from studio.model.project import Project
+
+FORMATS = {
+    "vrml": ("VRML97 world (.wrl)", ".wrl", "The animated world, for any VRML97 viewer"),
+    "x3d": ("X3D world (.x3d)", ".x3d", "The same world as X3D XML (H-Anim 2.0 names)"),
+    "bml": ("BML (.bml)", ".bml", "The behaviours as BML 1.0, for another realiser"),
+    "dat": ("MOHO lip-sync (.dat)", ".dat", "One speaker's mouth shapes per frame (Papagayo)"),
+}
+
+
+class ExportDialog(QDialog):
+    """Asks where and in which formats to export; `request()` is the answer."""
+
+    def __init__(
+        self,
+        project: Project,
+        base: Path,
+        stored: QSettings,
+        only: str | None = None,
+        parent: QWidget | None = None,
+    ) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Export")
+        self.setObjectName("exportDialog")
+        self.stored = stored
+        self.base = QLineEdit(str(base.with_suffix("")), self)
+        self.base.setToolTip("The files' path without extension; each format adds its own")
+        browse = QPushButton("&Browse…", self)
+        browse.setToolTip("Choose the folder and name")
+        browse.clicked.connect(self._browse)
+        where = QHBoxLayout()
+        where.addWidget(self.base, 1)
+        where.addWidget(browse)
+        kept: object = stored.value("export/formats", ["vrml", "x3d"])
+        chosen = {str(k) for k in kept} if isinstance(kept, list) else {str(kept)}
+        if only is not None:
+            chosen = {only}
+        self.boxes: dict[str, QCheckBox] = {}
+        for key, (text, _suffix, tip) in FORMATS.items():
+            box = QCheckBox(text, self)
+            box.setObjectName(f"export_{key}")
+            box.setToolTip(tip)
+            box.setChecked(key in chosen)
+            box.toggled.connect(self._update)
+            self.boxes[key] = box
+        self.bml_target = QComboBox(self)
+        self.bml_target.addItems(list(BML_TARGETS))
+        self.bml_target.setCurrentText(str(stored.value("export/bml_target", "generic")))
+        self.bml_target.setToolTip("Which realiser the BML is for; what it cannot play is listed")
+        self.speaker = QComboBox(self)
+        for c in project.characters:
+            self.speaker.addItem(c.name or c.id, c.id)
+        self.speaker.setToolTip("Whose speech the lip-sync file holds")
+        self.fps = QSpinBox(self)
+        self.fps.setRange(1, 240)
+        self.fps.setValue(round(project.settings.frame_rate or 30))
+        self.fps.setSuffix(" fps")
+        self.fps.setToolTip("Samples per second of the exported animation")
+        self.what = QLabel(self)
+        self.what.setObjectName("exportFiles")
+        self.what.setWordWrap(True)
+        form = QFormLayout()
+        form.addRow("Files", where)
+        form.addRow(self.boxes["vrml"])
+        form.addRow(self.boxes["x3d"])
+        form.addRow(self.boxes["bml"], self.bml_target)
+        form.addRow(self.boxes["dat"], self.speaker)
+        form.addRow("Frame rate", self.fps)
+        self.buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self
+        )
+        ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
+        ok.setText("&Export")
+        ok.setToolTip("Write the files (in the background; Cancel in the status bar stops it)")
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+        self.base.textChanged.connect(self._update)
+        layout = QVBoxLayout(self)
+        layout.addLayout(form)
+        layout.addWidget(self.what)
+        layout.addWidget(self.buttons)
+        self._update()
+
+    def chosen(self) -> list[str]:
+        return [k for k, box in self.boxes.items() if box.isChecked()]
+
+    def _update(self) -> None:
+        self.bml_target.setEnabled(self.boxes["bml"].isChecked())
+        has_speaker = self.speaker.count() > 0
+        self.boxes["dat"].setEnabled(has_speaker)
+        if not has_speaker:
+            self.boxes["dat"].setChecked(False)
+        self.speaker.setEnabled(self.boxes["dat"].isChecked())
+        request = self.request()
+        ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
+        ok.setEnabled(bool(request.targets()) and bool(self.base.text().strip()))
+        self.what.setText("\n".join(str(p) for p in request.targets()) or "Choose a format")
+
+    def _browse(self) -> None:
+        name, _ = QFileDialog.getSaveFileName(self, "Export to", self.base.text())
+        if name:
+            self.base.setText(str(Path(name).with_suffix("")))
+
+    def request(self) -> ExportRequest:
+        base = Path(self.base.text().strip() or "export")
+        paths = {k: base.with_name(base.name + FORMATS[k][1]) for k in self.chosen()}
+        return ExportRequest(
+            vrml=paths.get("vrml"),
+            x3d=paths.get("x3d"),
+            bml=paths.get("bml"),
+            bml_target=self.bml_target.currentText(),
+            dat=paths.get("dat"),
+            character=self.speaker.currentData() if "dat" in paths else None,
+            fps=float(self.fps.value()),
+        )
+
+    def accept(self) -> None:
+        self.stored.setValue("export/formats", self.chosen())
+        self.stored.setValue("export/bml_target", self.bml_target.currentText())
+        super().accept()
