@@ -1,6 +1,8 @@
 """Speaking a whole project: each speech clip with its character's voice, through the cache.
 
-`speak_project` synthesises every speech clip (unchanged lines come from the cache);
+`speak_project` synthesises every speech clip (unchanged lines come from the cache), or with
+`cached_only` lists the lines the engine would have to speak, for `speak_lines` to speak on a
+worker thread;
 `timings_of` gives the SpeechTimings the schedule resolves word markers with; `audio_commands`
 writes each clip's WAV into the project's assets folder and returns the edits that point the
 clips at them.
@@ -8,20 +10,23 @@ clips at them.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Literal
 
 from studio.core.atomic import atomic_write_bytes
 from studio.edit.base import Command
 from studio.edit.clips import SetContentField
 from studio.model.content import SpeechContent
+from studio.model.markup import Markup, layout
 from studio.model.project import Character, Project
 from studio.model.speech_timing import SpeechTiming
 from studio.speech.synthesis import (
     SpeechCache,
     SynthResult,
     VoiceSettings,
+    cached_markup,
     synthesize_markup,
     write_wav,
 )
@@ -35,25 +40,74 @@ def voice_of(character: Character) -> VoiceSettings:
 class ProjectSpeech:
     results: dict[str, SynthResult] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    pending: dict[str, SpeechLine] = field(default_factory=dict)
+    """Lines not spoken yet (`speak_project(..., cached_only=True)`), by clip id."""
 
     def timings(self) -> dict[str, SpeechTiming]:
         return {cid: r.timing for cid, r in self.results.items()}
 
 
-def speak_project(project: Project, cache: SpeechCache | None = None) -> ProjectSpeech:
-    """Synthesise every speech clip of `project` (from the cache where the line is unchanged)."""
-    out = ProjectSpeech()
+@dataclass(frozen=True)
+class SpeechLine:
+    """One speech clip's words and voice: all a worker thread needs to speak it."""
+
+    markup: Markup
+    settings: VoiceSettings
+
+    @property
+    def characters(self) -> int:
+        return len(layout(self.markup).text)
+
+
+def speech_lines(project: Project) -> dict[str, SpeechLine]:
+    """Every speech clip's line, by clip id, in cast and track order."""
+    lines = {}
     for character in project.characters:
         settings = voice_of(character)
         for track in project.tracks_of(character.id):
             for clip in track.clips:
-                if not isinstance(clip.content, SpeechContent):
-                    continue
-                result = synthesize_markup(clip.content.markup, settings, cache=cache or "default")
-                out.results[clip.id] = result
-                out.warnings.extend(f"{clip.id}: {w}" for w in result.warnings)
+                if isinstance(clip.content, SpeechContent):
+                    lines[clip.id] = SpeechLine(clip.content.markup, settings)
+    return lines
+
+
+def speak_project(
+    project: Project, cache: SpeechCache | None = None, cached_only: bool = False
+) -> ProjectSpeech:
+    """Synthesise every speech clip of `project` (from the cache where the line is unchanged).
+
+    With `cached_only`, lines that would need the engine are not spoken but listed in
+    `pending` (speak them with `speak_lines`, elsewhere, then ask again)."""
+    out = ProjectSpeech()
+    store: SpeechCache | Literal["default"] = cache or "default"
+    for clip_id, line in speech_lines(project).items():
+        if cached_only:
+            result = cached_markup(line.markup, line.settings, cache=store)
+            if result is None:
+                out.pending[clip_id] = line
+                continue
+        else:
+            result = synthesize_markup(line.markup, line.settings, cache=store)
+        out.results[clip_id] = result
+        out.warnings.extend(f"{clip_id}: {w}" for w in result.warnings)
     out.warnings = list(dict.fromkeys(out.warnings))
     return out
+
+
+def speak_lines(
+    lines: Mapping[str, SpeechLine],
+    cache: SpeechCache | None = None,
+    cancelled: Callable[[], bool] = lambda: False,
+) -> int:
+    """Speak `lines` into the cache (safe on a worker thread); how many were spoken before
+    `cancelled()` turned true."""
+    done = 0
+    for line in lines.values():
+        if cancelled():
+            break
+        synthesize_markup(line.markup, line.settings, cache=cache or "default")
+        done += 1
+    return done
 
 
 def timings_of(project: Project, speech: ProjectSpeech) -> dict[str, SpeechTiming]:

@@ -315,6 +315,28 @@ def synthesize_markup(
     cache: SpeechCache | Literal["default"] | None = "default",
 ) -> SynthResult:
     """Speak a voice-text; `cache=None` synthesises without keeping (or reading) a cache."""
+    result = _speak(markup, settings, cache, synthesize=True)
+    assert result is not None
+    return result
+
+
+def cached_markup(
+    markup: Markup,
+    settings: VoiceSettings | None = None,
+    *,
+    cache: SpeechCache | Literal["default"] = "default",
+) -> SynthResult | None:
+    """What `synthesize_markup` would give, if it needs no synthesis (the line is cached, empty,
+    or there is no engine to speak it); None when the engine would have to speak it."""
+    return _speak(markup, settings, cache, synthesize=False)
+
+
+def _speak(
+    markup: Markup,
+    settings: VoiceSettings | None,
+    cache: SpeechCache | Literal["default"] | None,
+    synthesize: bool,
+) -> SynthResult | None:
     settings = settings or VoiceSettings()
     plan = layout(markup)
     if not plan.words:
@@ -330,6 +352,8 @@ def synthesize_markup(
     key = SpeechCache.key(doc.text, settings, engine.source)
     if store is not None and (hit := store.load(key)) is not None:
         return hit
+    if not synthesize:
+        return None
     out = engine.synthesize(
         doc.text, settings.voice, settings.rate_wpm, settings.pitch, settings.volume
     )

@@ -38,33 +38,6 @@ HELLO_WORLD = Markup(
 )
 
 
-@pytest.fixture
-def engine(monkeypatch: pytest.MonkeyPatch) -> EspeakEngine:
-    monkeypatch.delenv("STUDIO_TTS", raising=False)
-    try:
-        return EspeakEngine.get()
-    except EngineUnavailable:
-        pytest.skip("eSpeak NG is not installed")
-
-
-@pytest.fixture
-def cache(tmp_path: Path) -> SpeechCache:
-    return SpeechCache(tmp_path / "speech-cache")
-
-
-@pytest.fixture
-def engine_calls(engine: EspeakEngine, monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    calls: list[str] = []
-    real = EspeakEngine.synthesize
-
-    def counting(self: EspeakEngine, ssml: str, *args: Any, **kwargs: Any) -> Any:
-        calls.append(ssml)
-        return real(self, ssml, *args, **kwargs)
-
-    monkeypatch.setattr(EspeakEngine, "synthesize", counting)
-    return calls
-
-
 def say(markup: Markup, **settings: Any) -> SynthResult:
     return synthesize_markup(markup, VoiceSettings(**settings), cache=None)
 
