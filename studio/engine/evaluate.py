@@ -107,16 +107,17 @@ class ClipPlan:
 
     def root_offset(self, t: Float) -> Float:
         """Root translation (F, 3) this clip adds: travel since its start, its own bob."""
-        curve = self.motion.translation
-        if curve is None:
-            return np.zeros((len(t), 3))
-        mt, k = self.motion_time(t)
-        _, tr = self.motion.sample(mt)
-        first = self.motion.sample(np.zeros(1))[1][0]
-        offset = tr - first
+        out = np.zeros((len(t), 3))
+        started = t >= self.start_s
+        if self.motion.translation is None or not started.any():
+            return out
+        mt, k = self.motion_time(t[started])
+        table = self.motion.table
+        offset = table.sample_translation(mt) - table.sample_translation(np.zeros(1))[0]
         if self.motion.loop is LoopMode.CYCLE:
             offset = offset + k[:, None] * self.motion.advance_m
-        return np.where((t >= self.start_s)[:, None], offset, 0.0)
+        out[started] = offset
+        return out
 
 
 @dataclass
@@ -267,6 +268,8 @@ class Evaluator:
             rotations = _fold(active, t, joints)
         travel = np.zeros((len(t), 3))
         for p in plan.clips:
+            if p.motion.translation is None or p.start_s > t.max():
+                continue
             offset = p.root_offset(t)
             travel[:, [0, 2]] += offset[:, [0, 2]]
             travel[:, 1] += offset[:, 1] * p.influence(t)

@@ -183,14 +183,23 @@ class MotionTable:
         tr = self.translation[i0] + (self.translation[i0 + 1] - self.translation[i0]) * u
         return rot, tr
 
-    def sample(self, local_t_s: Float) -> tuple[Float, Float]:
+    def _frames(self, local_t_s: Float) -> tuple[NDArray[np.int64], Float]:
+        """The table frame before each time and how far (0..1) towards the next, as (..., 1)."""
         frames = len(self.rotations)
         if self.duration_s <= 0:
             x = np.zeros_like(local_t_s)
         else:
             x = np.clip(local_t_s / self.duration_s, 0.0, 1.0) * (frames - 1)
         i0 = np.minimum(np.floor(x).astype(np.int64), frames - 2)
-        u = (x - i0)[..., None]
+        return i0, (x - i0)[..., None]
+
+    def sample_translation(self, local_t_s: Float) -> Float:
+        """Only the root translation (..., 3) at times into one pass (as `sample` gives it)."""
+        i0, u = self._frames(local_t_s)
+        return self.translation[i0] + (self.translation[i0 + 1] - self.translation[i0]) * u
+
+    def sample(self, local_t_s: Float) -> tuple[Float, Float]:
+        i0, u = self._frames(local_t_s)
         r0, r1 = self.rotations[i0], self.rotations[i0 + 1]
         # Neighbouring table frames are close, so a normalised lerp equals slerp to ~1e-6.
         dots = np.sum(r0 * r1, axis=-1, keepdims=True)

@@ -99,41 +99,46 @@ def _shots(project: Project, ev: Evaluator) -> Shots:
     return sorted((r.start_s, r.end_s, c) for r, c in spans if r is not None)
 
 
-def _shot_at(shots: Shots, t: float) -> Clip | None:
-    """The latest-starting shot playing at `t`."""
-    best: Clip | None = None
-    for start, end, clip in shots:
-        if start <= t < end + 1e-9:
-            best = clip
-    return best
-
-
-def _camera_at(
-    project: Project, shots: Shots, t: float, travel: dict[str, Float], fps: float
-) -> ShotCamera:
-    """The director's camera at `t`, following its target's travel on the floor."""
-    clip = _shot_at(shots, t)
+def _shot_subject(
+    project: Project, clip: Clip | None
+) -> tuple[Character, ShotDistance, CameraAngle]:
+    """Who a shot films, how far and from which angle (no shot: a medium shot of the first)."""
     if clip is not None and isinstance(clip.content, CameraShotContent):
         c = clip.content
-        character = shot_target(project, c.target)
-        shot, angle = c.shot, c.angle
-    elif project.characters:
-        character, shot, angle = project.characters[0], ShotDistance.MEDIUM, CameraAngle.EYE
-    else:
-        character, shot, angle = Character("scene", "scene"), ShotDistance.MEDIUM, CameraAngle.EYE
-    base = _framed(character, shot, angle)
-    offset = travel.get(character.id)
-    if offset is None:
-        return base
-    k = min(round(t * fps), len(offset) - 1)
-    d = offset[k] - np.asarray(character.position, np.float64)
-    d[1] = 0.0
-    return ShotCamera(
-        tuple(float(v) for v in np.asarray(base.position_m) + d),  # type: ignore[arg-type]
-        base.orientation,
-        tuple(float(v) for v in np.asarray(base.look_at_m) + d),  # type: ignore[arg-type]
-        base.field_of_view_rad,
-    )
+        return shot_target(project, c.target), c.shot, c.angle
+    if project.characters:
+        return project.characters[0], ShotDistance.MEDIUM, CameraAngle.EYE
+    return Character("scene", "scene"), ShotDistance.MEDIUM, CameraAngle.EYE
+
+
+def _cameras(
+    project: Project, shots: Shots, t: Float, travel: dict[str, Float], fps: float
+) -> tuple[Float, Float, Float, float]:
+    """The director's camera at each of `t`: positions (N, 3), orientations (N, 4) and the
+    points looked at (N, 3), following the target's travel on the floor; and the field of view
+    at the first time. At each time the last shot (by start) playing then is the one seen."""
+    which = np.full(len(t), -1)
+    for i, (start, end, _clip) in enumerate(shots):
+        which[(start <= t) & (t < end + 1e-9)] = i
+    positions, looks = np.empty((len(t), 3)), np.empty((len(t), 3))
+    orientations = np.empty((len(t), 4))
+    fov = 0.0
+    for i in np.unique(which).tolist():
+        at = which == i
+        character, shot, angle = _shot_subject(project, shots[i][2] if i >= 0 else None)
+        base = _framed(character, shot, angle)
+        d = np.zeros((int(at.sum()), 3))
+        offset = travel.get(character.id)
+        if offset is not None:
+            k = np.minimum(np.round(t[at] * fps).astype(np.int64), len(offset) - 1)
+            d = offset[k] - np.asarray(character.position, np.float64)
+            d[:, 1] = 0.0
+        positions[at] = np.asarray(base.position_m, np.float64) + d
+        looks[at] = np.asarray(base.look_at_m, np.float64) + d
+        orientations[at] = quat.normalize(np.asarray(base.orientation, np.float64))
+        if at[0]:
+            fov = base.field_of_view_rad
+    return positions, orientations, looks, fov
 
 
 _FRAMED: dict[tuple[str, ShotDistance, CameraAngle], ShotCamera] = {}
@@ -175,22 +180,32 @@ def _with_cuts(times: Float, cuts: list[float]) -> Float:
     return np.unique(np.concatenate([times, np.array(extra, np.float64)]))
 
 
-def _light_content(
-    project: Project, ev: Evaluator, role: LightRole, t: float
-) -> LightContent | None:
-    found, start = None, -np.inf
+def _light_contents(
+    project: Project, ev: Evaluator, role: LightRole, t: Float
+) -> list[LightContent | None]:
+    """The `role` light at each of `t`: of the clips playing then, the latest-starting one."""
+    clips: list[LightContent] = []
+    which, best = np.full(len(t), -1), np.full(len(t), -np.inf)
     for clip in project.track("light").clips:
-        span = ev.schedule.clip_ranges.get(clip.id)
-        content = clip.content
-        if (
-            span is not None
-            and isinstance(content, LightContent)
-            and content.role is role
-            and span.start_s <= t < span.end_s
-            and span.start_s >= start
-        ):
-            found, start = content, span.start_s
-    return found
+        span, content = ev.schedule.clip_ranges.get(clip.id), clip.content
+        if span is None or not isinstance(content, LightContent) or content.role is not role:
+            continue
+        on = (span.start_s <= t) & (t < span.end_s) & (span.start_s >= best)
+        which[on], best[on] = len(clips), span.start_s
+        clips.append(content)
+    return [clips[i] if i >= 0 else None for i in which.tolist()]
+
+
+def _light_places(positions: Float, looks: Float) -> dict[LightRole, Float]:
+    """Each role's light position (N, 3) for cameras at `positions` filming `looks`, worked out
+    once per distinct camera (a shot without travel is one)."""
+    pairs = np.round(np.concatenate([positions, looks], axis=1), 9)
+    unique, back = np.unique(pairs, axis=0, return_inverse=True)
+    placed = [three_point_positions(tuple(u[:3]), tuple(u[3:])) for u in unique]
+    return {
+        role: np.array([placed[i][role] for i in range(len(unique))], np.float64)[back.ravel()]
+        for role in LightRole
+    }
 
 
 def sample_scene(
@@ -199,25 +214,26 @@ def sample_scene(
     """The camera and the three-point lights, sampled on `times` with steps at cues."""
     t_cam = _with_cuts(times, _cut_times(project, ev, ("camera", "light"), world.duration_s))
     # Travel was sampled on the frame grid: index it by frame.
-    shots = _shots(project, ev)
-    cams = [_camera_at(project, shots, float(t), travel, world.fps) for t in t_cam]
-    world.camera_position = reduced(t_cam, np.array([c.position_m for c in cams]))
-    orient = np.array([quat.normalize(np.array(c.orientation)) for c in cams])
-    world.camera_orientation = reduced(t_cam, orient, 5)
-    world.field_of_view_rad = cams[0].field_of_view_rad
+    positions, orientations, looks, fov = _cameras(
+        project, _shots(project, ev), t_cam, travel, world.fps
+    )
+    world.camera_position = reduced(t_cam, positions)
+    world.camera_orientation = reduced(t_cam, orientations, 5)
+    world.field_of_view_rad = fov
     if not project.track("light").clips:
         return
+    places: dict[LightRole, Float] | None = None
     for role in LightRole:
-        contents = [_light_content(project, ev, role, float(t)) for t in t_cam]
+        contents = _light_contents(project, ev, role, t_cam)
         if not any(contents):
             continue
-        places = [three_point_positions(c.position_m, c.look_at_m)[role] for c in cams]
+        places = places or _light_places(positions, looks)
         colors = [c.color if c else (0.0, 0.0, 0.0) for c in contents]
         levels = [[c.intensity if c else 0.0] for c in contents]
         world.lights.append(
             LightWorld(
                 role,
-                reduced(t_cam, np.array(places)),
+                reduced(t_cam, places[role]),
                 reduced(t_cam, np.array(colors)),
                 reduced(t_cam, np.array(levels)),
             )

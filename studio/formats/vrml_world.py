@@ -41,10 +41,24 @@ class Curve:
 def reduced(times: Float, values: Float, decimals: int = DECIMALS) -> Curve:
     """Drop keys equal to both neighbours at `decimals` (the first and last stay)."""
     q = np.round(values.reshape(len(times), -1), decimals) + 0.0
+    return _reduced_rounded(times, q)
+
+
+def reduced_each(times: Float, values: Float, decimals: int = DECIMALS) -> list[Curve]:
+    """`reduced` for each of the J fields of `values` (F, J, n), rounding them all at once."""
+    q = np.round(values, decimals) + 0.0
+    if len(times) <= 2:
+        return [_reduced_rounded(times, q[:, j]) for j in range(q.shape[1])]
+    changes = np.any(q[1:] != q[:-1], axis=2)  # (F - 1, J)
+    return [_reduced_rounded(times, q[:, j], changes[:, j]) for j in range(q.shape[1])]
+
+
+def _reduced_rounded(times: Float, q: Float, change: NDArray[np.bool_] | None = None) -> Curve:
     if len(times) <= 2:
         same = np.all(q == q[0]) if len(times) else True
         return Curve(times[:1], q[:1]) if same else Curve(times, q)
-    change = np.any(q[1:] != q[:-1], axis=1)
+    if change is None:
+        change = np.any(q[1:] != q[:-1], axis=1)
     keep = np.zeros(len(times), bool)
     keep[1:] |= change
     keep[:-1] |= change
