@@ -1,9 +1,11 @@
 """Timeline benchmark (`python -m benchmarks.timeline`): 10,000 clips on 40 lanes.
 
-Full repaint of the view and each update while dragging a clip (goal < 16 ms each), and the
-main window's appearance time from launch (goal < 1.5 s), each beside a baseline measured in
-the same run: a naive QGraphicsScene with one rect and one text item per clip, and a bare
-QMainWindow started the same way.
+Building the view (goal < 0.5 s), a full repaint of it and each update while dragging a clip
+(goal < 16 ms each), and the main window's appearance time from launch (goal < 1.5 s), each
+beside a baseline measured in the same run: a naive QGraphicsScene with one rect and one text
+item per clip (built, repainted, dragged), and a bare QMainWindow started the same way. Then
+speech lanes of synthesised lines: repainting them with their waveforms drawn afresh beside the
+same lanes with words only (goal < 16 ms), and building the waveform envelopes.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 
@@ -23,12 +26,21 @@ from PySide6.QtGui import QImage, QPainter
 from PySide6.QtWidgets import QApplication, QGraphicsScene, QGraphicsView
 
 from studio.core.time import TimeExpr
-from studio.model.content import AnimationContent
+from studio.model.content import AnimationContent, SpeechContent
+from studio.model.markup import Markup
 from studio.model.project import Character, Clip, Project, character_tracks
 
 N_CLIPS, N_CHARACTERS = 10_000, 4  # 4 characters x 10 tracks = 40 lanes (+ headers, scene)
+N_LINES = 40  # speech lines, 10 per character
 SIZE = (1600, 900)
-GOAL_MS, LAUNCH_GOAL_S = 16.0, 1.5
+GOAL_MS, BUILD_GOAL_S, LAUNCH_GOAL_S = 16.0, 0.5, 1.5
+SENTENCES = (
+    "Good morning, and welcome to the studio.",
+    "The light falls across the stage as she turns to the window.",
+    "Nobody expected the storm to arrive so early this year.",
+    "Could you hand me the map before we lose the trail?",
+    "We will meet again at the bridge when the bells ring twice.",
+)
 
 
 def big_project() -> Project:
@@ -61,6 +73,21 @@ def big_project() -> Project:
             Clip(f"c{n}", TimeExpr.at(len(t.clips) * 1.0), AnimationContent("walk"), 0.8)
         )
         n += 1
+    return p
+
+
+def speech_project() -> Project:
+    """N_LINES spoken lines, one after another on each character's speech lane."""
+    p = Project(title="Speech benchmark")
+    for i in range(N_CHARACTERS):
+        p.insert_character(i, Character(f"ch{i}", f"Character {i}"), character_tracks(f"ch{i}"))
+    for n in range(N_LINES):
+        who, k = n % N_CHARACTERS, n // N_CHARACTERS
+        text = f"{SENTENCES[n % len(SENTENCES)]} Line {n + 1}."
+        content = SpeechContent(Markup.plain(text))
+        p.track(f"ch{who}/speech").clips.append(
+            Clip(f"s{n}", TimeExpr.at(k * 6.0 + who * 1.5), content)
+        )
     return p
 
 
@@ -103,8 +130,67 @@ def naive_view(project: Project) -> tuple[QGraphicsView, Callable[[float], None]
     return view, drag
 
 
+def scrolled(view: QGraphicsView, x0: float, x1: float) -> Callable[[], None]:
+    """A repaint after each scroll by a pixel: no lane can reuse the image of its last paint."""
+    nudge = iter(range(1, 10_000))
+
+    def scrolled_render() -> None:
+        dx = next(nudge) % 2 * view.view_box.viewPixelSize()[0]  # type: ignore[attr-defined]
+        view.view_box.setXRange(x0 + dx, x1 + dx, padding=0)  # type: ignore[attr-defined]
+        render(view)
+
+    return scrolled_render
+
+
+def speech_figures(app: QApplication) -> list[str]:
+    """The speech lanes' repaint with waveforms beside words only, and the envelopes' build."""
+    from studio.speech.project_speech import speak_project
+    from studio.speech.synthesis import available_engine
+    from studio.timeline.view import TimelineView
+    from studio.timeline.waveform import WaveformStore
+    from studio.ui.session import Session
+
+    if available_engine() is None:
+        return ["speech lanes: no speech engine here: waveforms not measured"]
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["XDG_CACHE_HOME"] = cache  # a cold speech cache, never the user's
+        project = speech_project()
+        t0 = time.perf_counter()
+        speak_project(project)  # all lines at once (the session would speak long ones later)
+        speak_s = time.perf_counter() - t0
+        session = Session(project)
+        speech = session.speech
+        assert speech is not None and not speech.pending
+        audio = {cid: (r.samples, r.sample_rate) for cid, r in speech.results.items()}
+        seconds = sum(len(a) / rate for a, rate in audio.values() if rate)
+        build = timed(lambda: WaveformStore().update(audio))
+        view = TimelineView(session)
+        view.resize(*SIZE)
+        view.show()
+        app.processEvents()
+        lines = [
+            f"speech lanes: {N_LINES} synthesised lines ({seconds:.0f} s of audio) on "
+            f"{N_CHARACTERS} lanes, spoken in {speak_s:.2f} s (cold cache)",
+            f"  waveform envelopes built in {build:.2f} ms (all {N_LINES} lines, once each)",
+        ]
+        whole = (0.0, session.schedule.duration_s)
+        for label, (x0, x1) in (("whole project", whole), ("5 s in view", (10.0, 15.0))):
+            view.view_box.setXRange(x0, x1, padding=0)
+            waves = timed(scrolled(view, x0, x1))
+            view.show_waveforms = False
+            words = timed(scrolled(view, x0, x1))
+            view.show_waveforms = True
+            lines.append(
+                f"  repaint after a scroll, {label:13s} {waves:6.2f} ms with waveforms"
+                f"  (words only {words:6.2f} ms)  goal < {GOAL_MS:.0f} ms"
+            )
+        view.close()
+        return lines
+
+
 def main() -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
+    from studio.engine.registration import find_conflicts
     from studio.timeline.view import TimelineView
     from studio.ui.session import Session
 
@@ -113,20 +199,16 @@ def main() -> int:
     t0 = time.perf_counter()
     view = TimelineView(session)
     build_ms = (time.perf_counter() - t0) * 1000
+    t0 = time.perf_counter()
+    find_conflicts(project, session.library, session.schedule)
+    conflicts_ms = (time.perf_counter() - t0) * 1000
     view.resize(*SIZE)
     view.show()
     app.processEvents()
     n_lanes = sum(1 for lane in view.lanes if lane.track_id)
     repaint = timed(lambda: render(view))
-    # The same after each scroll by a pixel: no lane can reuse the image of its last paint.
-    (x0, x1), nudge = view.view_box.viewRange()[0], iter(range(1, 10_000))
-
-    def scrolled_render() -> None:
-        dx = next(nudge) % 2 * view.view_box.viewPixelSize()[0]
-        view.view_box.setXRange(x0 + dx, x1 + dx, padding=0)
-        render(view)
-
-    scrolled = timed(scrolled_render)
+    (x0, x1) = view.view_box.viewRange()[0]
+    after_scroll = timed(scrolled(view, x0, x1))
     view.view_box.setXRange(x0, x1, padding=0)
     clip = project.tracks[0].clips[len(project.tracks[0].clips) // 2].id
     view.start_drag(clip, "move")
@@ -140,7 +222,9 @@ def main() -> int:
     t0 = time.perf_counter()
     view.finish_drag()
     release_ms = (time.perf_counter() - t0) * 1000
+    t0 = time.perf_counter()
     naive, naive_drag = naive_view(project)
+    naive_build_ms = (time.perf_counter() - t0) * 1000
     app.processEvents()
     naive_repaint = timed(lambda: render(naive), 3)
     naive_step = iter(range(10_000))
@@ -149,19 +233,31 @@ def main() -> int:
     print(
         f"timeline: {N_CLIPS} clips on {n_lanes} track lanes ({len(view.lanes)} rows), {SIZE[0]}x{SIZE[1]}"
     )
-    print(f"  build {build_ms:.0f} ms; release (solve_move + push + rebuild) {release_ms:.0f} ms")
+    print(
+        f"  build             {build_ms:7.0f} ms  (naive scene {naive_build_ms:7.0f} ms)  goal < {BUILD_GOAL_S * 1000:.0f} ms"
+    )
+    print(
+        f"    of which the registration conflicts (find_conflicts) {conflicts_ms:.0f} ms; release (solve_move + push + rebuild) {release_ms:.0f} ms"
+    )
     print(
         f"  full repaint      {repaint:7.2f} ms  (naive scene {naive_repaint:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
     )
-    print(f"  after a scroll    {scrolled:7.2f} ms  (repaint with every lane drawn afresh)")
+    print(f"  after a scroll    {after_scroll:7.2f} ms  (repaint with every lane drawn afresh)")
     print(
         f"  drag update       {drag_ms:7.2f} ms  (naive scene {naive_drag_ms:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
     )
     print(
         f"  window appears in {launch:7.2f} s   (bare QMainWindow {bare:5.2f} s)  goal < {LAUNCH_GOAL_S} s"
     )
-    ok = repaint < GOAL_MS and drag_ms < GOAL_MS and launch < LAUNCH_GOAL_S
+    ok = (
+        build_ms < BUILD_GOAL_S * 1000
+        and repaint < GOAL_MS
+        and drag_ms < GOAL_MS
+        and launch < LAUNCH_GOAL_S
+    )
     print("  all goals met" if ok else "  GOAL MISSED")
+    for line in speech_figures(app):
+        print(line)
     return 0
 
 

@@ -1,38 +1,43 @@
 """The timeline's graphics items, in data coordinates (x: project seconds, y: lane rows).
 
-`LaneItem` paints one lane's clips (as named blocks, loops as repeats, speech words) or key
-curves, culled to the exposed rectangle and merged below a pixel, so that 10,000 clips repaint
-in a frame. Items never change the model: they report presses, drags and releases by signal, and
+`LaneItem` paints one lane's clips (as named blocks, loops as repeats, speech words over the
+line's waveform) or key curves, culled to what the screen shows and merged below a pixel, so
+that 10,000 clips repaint in a frame; an unchanged lane is one blit of its image (lane_image.py). Items never change the model: they report presses, drags and releases by signal, and
 the view turns a release into one command.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QLineF, QPoint, QPointF, QRect, QRectF, Qt, Signal
+from PySide6.QtCore import QLineF, QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QBrush,
     QColor,
     QImage,
-    QPaintEngine,
     QPainter,
     QPainterPath,
-    QPalette,
     QPen,
     QTransform,
 )
-from PySide6.QtWidgets import QApplication, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
+from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
+from studio.timeline.lane_image import LaneImage, on_device, pixel_ratio
 from studio.timeline.lanes import ClipSpan, KeyPoint, LaneContent
+from studio.timeline.painting import (
+    Pixels,
+    TimelineColours,
+    cosmetic_pen,
+    draw_rects,
+    mark_columns,
+    paint_waveform,
+    palette_colour,
+)
 
-try:  # pyqtgraph's array of QRectF backed by numpy memory (what BarGraphItem draws with)
-    from pyqtgraph.Qt.internals import PrimitiveArray as _RectArray
-except ImportError:  # pragma: no cover - older pyqtgraph: a list of QRectF instead
-    _RectArray = None
+__all__ = ["LANE_FILL", "LaneItem", "cosmetic_pen", "palette_colour"]
 
 LANE_FILL = 0.8
 """The share of a lane's height a clip block covers."""
@@ -44,90 +49,10 @@ KEY_DEAD_PX = 3.0
 """A key drag changes the time (or the weight) only once the pointer has gone this far across
 (or up or down), so that a drag in time does not nudge the weight and the other way round."""
 TEXT_MIN_PX = 28.0
+WAVE_MIN_PX = 3.0
+"""A speech clip's block shows its waveform once it is this wide."""
 CONFLICT = QColor(220, 40, 40)
 CURVE_COLOURS = [QColor(c) for c in ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4")]
-_RECTS = _RectArray(QRectF, 4) if _RectArray is not None else None
-
-
-def palette_colour(role: QPalette.ColorRole, alpha: int = 255) -> QColor:
-    c = QColor(QApplication.palette().color(role))
-    c.setAlpha(alpha)
-    return c
-
-
-def cosmetic_pen(
-    colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine
-) -> QPen:
-    pen = QPen(colour, width, style)
-    pen.setCosmetic(True)
-    return pen
-
-
-def _mark_columns(x0: np.ndarray, narrow: np.ndarray) -> np.ndarray:
-    """Indices of the narrow spans drawn as a one-pixel mark: going through them in order, each
-    that starts at least a pixel after the last mark drawn."""
-    at = np.flatnonzero(narrow)
-    if len(at) < 2:
-        return at
-    nx = x0[at]
-    if bool(np.all(nx[1:] >= nx[:-1])):
-        # Sorted (the usual case): jump straight to the first one a pixel on.
-        chosen, k = [], 0
-        while k < len(nx):
-            chosen.append(k)
-            k = int(np.searchsorted(nx, nx[k] + 1.0, side="left"))
-        return at[chosen]
-    out, dense_end = [], float("-inf")
-    for k, x in enumerate(nx.tolist()):
-        if x >= dense_end:
-            out.append(k)
-            dense_end = x + 1.0
-    return at[out]
-
-
-def _draw_rects(p: QPainter, x: np.ndarray, w: np.ndarray, y0: float, h: float) -> None:
-    """One drawRects call for rectangles (x[i], y0, w[i], h), laid out straight into the
-    QRectF array Qt reads (no Python object per rectangle)."""
-    n = len(x)
-    if _RECTS is None:
-        p.drawRects([QRectF(a, y0, b, h) for a, b in zip(x.tolist(), w.tolist(), strict=True)])
-        return
-    _RECTS.resize(n)
-    out = _RECTS.ndarray()
-    out[:, 0] = x
-    out[:, 1] = y0
-    out[:, 2] = w
-    out[:, 3] = h
-    p.drawRects(*_RECTS.drawargs())
-
-
-class _Pixels:
-    """Data -> pixel mapping of a painter with no rotation."""
-
-    def __init__(self, t: QTransform) -> None:
-        self.sx, self.dx, self.sy, self.dy = t.m11(), t.dx(), t.m22(), t.dy()
-
-    def x(self, time_s: float) -> float:
-        return time_s * self.sx + self.dx
-
-    def y(self, row: float) -> float:
-        return row * self.sy + self.dy
-
-
-_UNROTATED = (
-    QTransform.TransformationType.TxNone,
-    QTransform.TransformationType.TxTranslate,
-    QTransform.TransformationType.TxScale,
-)
-
-
-@dataclass
-class _LaneImage:
-    key: tuple[object, ...]
-    refs: tuple[object, ...]
-    region: QRect
-    exposed: QRectF
-    image: QImage
 
 
 class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
@@ -143,26 +68,46 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
     sigKeyDragged = Signal(float, object)  # seconds from the press, weight (None: unchanged)
     sigKeyDragFinished = Signal()
 
-    def __init__(self, row: int, content: LaneContent, is_header: bool = False) -> None:
+    def __init__(
+        self,
+        row: int,
+        content: LaneContent,
+        is_header: bool = False,
+        colours: TimelineColours | None = None,
+    ) -> None:
         super().__init__()
         self.row, self.content, self.is_header = row, content, is_header
         self.selected: frozenset[str] = frozenset()
-        self.conflicts: dict[str, str] = {}
+        self.conflicts: Mapping[str, str] = {}
+        self.colours = colours or TimelineColours.of()
+        self.cache_images = True
+        """Keep the painted lane as an image (False: paint it afresh each time)."""
         self._drag_start_x = 0.0
         self._drag_mode = ""  # "clip" | "band" | "key" while a drag lasts
         self._key_moved = (False, False)  # the key drag has gone past KEY_DEAD_PX: across, up
         self._drag_key: KeyPoint | None = None
         self.key_preview: tuple[int, float, float] | None = None  # index, time, weight
-        self._image: _LaneImage | None = None
+        self._image = LaneImage()
         self._mask_cache: tuple[tuple[object, ...], np.ndarray, np.ndarray] | None = None
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
         self.setAcceptHoverEvents(True)
 
     def set_content(self, content: LaneContent) -> None:
-        self.prepareGeometryChange()
+        # The bounding rectangle depends on the row only: no prepareGeometryChange.
         self.content = content
-        self._image = None
+        self._image.drop()
         self.update()
+
+    def set_colours(self, colours: TimelineColours) -> None:
+        """Paint with `colours` from now on (a new palette): the lane image is dropped."""
+        self.colours = colours
+        self._image.drop()
+        self.update()
+
+    @property
+    def lane_image(self) -> QImage | None:
+        """The image the lane was last painted into (None: painted directly, or not yet)."""
+        return self._image.image
 
     def boundingRect(self) -> QRectF:
         # Wide enough to take presses and drops anywhere in the lane.
@@ -178,25 +123,24 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
     def paint(
         self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
     ) -> None:
-        exposed = option.exposedRect
+        exposed = on_device(p, option.exposedRect)
         transform = p.transform()
-        px = _Pixels(transform)
+        px = Pixels(transform)
         p.save()
         p.resetTransform()
-        image = self._cached_image(p, transform, exposed, px)
+        image = self._cached_image(p, transform, exposed, px) if self.cache_images else None
         if image is not None:
             p.drawImage(image[0], image[1])
         else:
             self._paint_lane(p, px, exposed)
         p.restore()
 
-    def _paint_lane(self, p: QPainter, px: _Pixels, exposed: QRectF) -> None:
-        """Everything the lane shows, in device pixels (`p` with no transform but a shift)."""
+    def _paint_lane(self, p: QPainter, px: Pixels, exposed: QRectF) -> None:
+        """Everything the lane shows, in logical pixels (`p` with no transform but a shift)."""
         top = px.y(self.row + (1 - LANE_FILL) / 2)
         bottom = px.y(self.row + (1 + LANE_FILL) / 2)
         y0, h = min(top, bottom), abs(bottom - top)
         if self.row % 2:
-            band = palette_colour(QPalette.ColorRole.AlternateBase, 120)
             p.fillRect(
                 QRectF(
                     px.x(exposed.left()),
@@ -204,84 +148,25 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
                     exposed.width() * px.sx,
                     abs(px.sy),
                 ),
-                band,
+                self.colours.band,
             )
         self._paint_spans(p, px, exposed.left(), exposed.right(), y0, h)
         if self.content.curves:
             self._paint_curves(p, px, exposed.left(), exposed.right())
 
     def _cached_image(
-        self, p: QPainter, transform: QTransform, exposed: QRectF, px: _Pixels
+        self, p: QPainter, transform: QTransform, exposed: QRectF, px: Pixels
     ) -> tuple[QPoint, QImage] | None:
-        """The lane as painted for this zoom and scroll, kept as an image of the painted device
-        pixels, so that a repaint of an unchanged lane is one blit. An image is drawn afresh when
-        the zoom, the scroll, the content, the selection, the conflicts, the palette or the font
-        change. None where painting directly is as good (key curves, a rotated or scaled
-        device, a partial repaint the image does not cover)."""
-        device = p.device()
-        if (
-            self.content.curves
-            or not self.content.spans
-            or device is None
-            or transform.type() not in _UNROTATED
-            or p.paintEngine().type() != QPaintEngine.Type.Raster
-            or device.devicePixelRatioF() != 1.0
-        ):
+        """The lane as an image to blit (see LaneImage), drawn afresh when the zoom, the
+        scroll, the content, the selection, the conflicts, the colours, the font or the pixel
+        ratio change; None for key curves (they are cheap, and change while dragged)."""
+        if self.content.curves or not self.content.spans or p.device() is None:
             return None
         lane = QRectF(QPointF(0, px.y(self.row)), QPointF(0, px.y(self.row + 1))).normalized()
-        bounds = (
-            p.clipBoundingRect()
-            if p.hasClipping()
-            else QRectF(0, 0, device.width(), device.height())
+        refs = (self.content, self.selected, self.conflicts, self.colours)
+        return self._image.get(
+            p, transform, lane, exposed, refs, lambda q: self._paint_lane(q, px, exposed)
         )
-        region = (
-            QRectF(bounds.left(), lane.top() - 2, bounds.width(), lane.height() + 4)
-            .intersected(bounds)
-            .toAlignedRect()
-        )
-        if region.isEmpty():
-            return None
-        key = (
-            transform.m11(),
-            transform.m22(),
-            transform.dx(),
-            transform.dy(),
-            QApplication.palette().cacheKey(),
-            p.font().key(),
-            p.renderHints(),
-            device.logicalDpiX(),
-            device.logicalDpiY(),
-        )
-        refs = (self.content, self.selected, self.conflicts)
-        c = self._image
-        same = (
-            c is not None
-            and c.key == key
-            and all(a is b for a, b in zip(c.refs, refs, strict=True))
-        )
-        if c is not None and same and c.region.contains(region) and c.exposed.contains(exposed):
-            return c.region.topLeft(), c.image
-        if c is not None and same and c.region.width() > region.width():
-            return None  # a small repaint (under a dragged ghost): keep the image of the lane
-        image = QImage(region.size(), QImage.Format.Format_ARGB32_Premultiplied)
-        image.setDotsPerMeterX(round(device.logicalDpiX() / 0.0254))
-        image.setDotsPerMeterY(round(device.logicalDpiY() / 0.0254))
-        if (image.logicalDpiX(), image.logicalDpiY()) != (
-            device.logicalDpiX(),
-            device.logicalDpiY(),
-        ):
-            return None
-        image.fill(0)
-        q = QPainter(image)
-        q.setRenderHints(p.renderHints())
-        q.setFont(p.font())
-        q.setPen(p.pen())
-        q.setBrush(p.brush())
-        q.translate(-region.x(), -region.y())
-        self._paint_lane(q, px, exposed)
-        q.end()
-        self._image = _LaneImage(key, refs, region, QRectF(exposed), image)
-        return region.topLeft(), image
 
     def _masks(self) -> tuple[np.ndarray, np.ndarray]:
         """Which spans are selected and which are in conflict, as boolean arrays (kept until the
@@ -307,7 +192,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         return chosen, red
 
     def _paint_spans(
-        self, p: QPainter, px: _Pixels, t0: float, t1: float, y0: float, h: float
+        self, p: QPainter, px: Pixels, t0: float, t1: float, y0: float, h: float
     ) -> None:
         # Vectorised: the visible spans' pixel extents as numpy arrays, one drawRects per style,
         # text only where a block is wide enough to read (or loops, or shows words).
@@ -325,18 +210,16 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         red = wide & red_all[lo:hi]
         # Below two pixels a clip is a mark: one column for all that fall on it.
         marks = np.zeros(len(w), bool)
-        marks[_mark_columns(x0, narrow)] = True
+        marks[mark_columns(x0, narrow)] = True
         plain = marks | (wide & ~chosen)
         rect_w = np.where(marks, 1.0, w)
-        edge = cosmetic_pen(palette_colour(QPalette.ColorRole.Mid))
-        for mask, role in (
-            (plain, QPalette.ColorRole.Button),
-            (chosen, QPalette.ColorRole.Highlight),
-        ):
+        colours = self.colours
+        edge = cosmetic_pen(colours.edge)
+        for mask, fill in ((plain, colours.block), (chosen, colours.chosen)):
             if mask.any():
                 p.setPen(edge)
-                p.setBrush(QBrush(palette_colour(role)))
-                _draw_rects(p, x0[mask], rect_w[mask], y0, h)
+                p.setBrush(QBrush(fill))
+                draw_rects(p, x0[mask], rect_w[mask], y0, h)
         if red.any():
             # A 1 px outline over a red wash: Qt's raster engine draws 2 px outlines on a slow
             # path (about 4 µs a rectangle), which a conflict-heavy project cannot afford.
@@ -344,16 +227,22 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             wash.setAlpha(70)
             p.setPen(cosmetic_pen(CONFLICT, 1.0))
             p.setBrush(QBrush(wash))
-            _draw_rects(p, x0[red], w[red], y0, h)
+            draw_rects(p, x0[red], w[red], y0, h)
         wide_at = np.flatnonzero(wide & ((w >= TEXT_MIN_PX) | self.content.fancy[lo:hi]))
         if not len(wide_at):
             return
-        text_pen = cosmetic_pen(palette_colour(QPalette.ColorRole.ButtonText))
+        text_pen = cosmetic_pen(colours.text)
+        seen = (px.x(t0), px.x(t1))
+        ratio = pixel_ratio(p) or 1.0
         for j in wide_at.tolist():
             s = self.content.spans[lo + j]
             rect = QRectF(float(x0[j]), y0, float(w[j]), h)
             if s.loops > 1:
                 self._paint_loops(p, s, rect.left(), rect.right(), y0, h)
+            if s.waveform is not None and rect.width() >= WAVE_MIN_PX:
+                wave = colours.wave_chosen if chosen[j] else colours.wave
+                span = (max(rect.left(), min(seen)), min(rect.right(), max(seen)))
+                paint_waveform(p, s.waveform, rect.left(), px.sx, span, (y0, h), wave, ratio)
             if s.words:
                 self._paint_words(p, px, s, y0, h, text_pen)
             elif rect.width() >= TEXT_MIN_PX:
@@ -367,13 +256,13 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         step = (x1 - x0) / s.loops
         if step < 4.0:
             return
-        p.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Mid), 1.0, Qt.PenStyle.DashLine))
+        p.setPen(cosmetic_pen(self.colours.edge, 1.0, Qt.PenStyle.DashLine))
         for k in range(1, s.loops):
             x = x0 + k * step
             p.drawLine(QLineF(x, y0 + 2, x, y0 + h - 2))
 
     def _paint_words(
-        self, p: QPainter, px: _Pixels, s: ClipSpan, y0: float, h: float, pen: QPen
+        self, p: QPainter, px: Pixels, s: ClipSpan, y0: float, h: float, pen: QPen
     ) -> None:
         p.setPen(pen)
         for text, a, b in s.words:
@@ -402,7 +291,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             points.sort()
         return curves
 
-    def _paint_curves(self, p: QPainter, px: _Pixels, t0: float, t1: float) -> None:
+    def _paint_curves(self, p: QPainter, px: Pixels, t0: float, t1: float) -> None:
         base = self.row + (1 + LANE_FILL) / 2
         for n, (name, points) in enumerate(sorted(self._shown_curves().items())):
             path = QPainterPath()
@@ -523,74 +412,3 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self.setToolTip(self.conflicts.get(s.clip_id, "") or f"{s.name} ({s.clip_id})")
         edge = part in ("start", "end")
         self.setCursor(Qt.CursorShape.SizeHorCursor if edge else Qt.CursorShape.OpenHandCursor)
-
-
-class GhostItem(pg.GraphicsObject):  # type: ignore[misc]
-    """The clips being dragged, drawn where they would go (a small item: cheap to move)."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.rects: list[QRectF] = []
-        self.setZValue(10)
-        self.paints = 0
-
-    def set_rects(self, rects: list[QRectF]) -> None:
-        self.prepareGeometryChange()
-        self.rects = rects
-        self.update()
-
-    def boundingRect(self) -> QRectF:
-        out = QRectF()
-        for r in self.rects:
-            out = out.united(r)
-        return out
-
-    def paint(
-        self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
-    ) -> None:
-        self.paints += 1
-        colour = palette_colour(QPalette.ColorRole.Highlight, 140)
-        p.setPen(
-            cosmetic_pen(
-                palette_colour(QPalette.ColorRole.HighlightedText), 1.0, Qt.PenStyle.DashLine
-            )
-        )
-        p.setBrush(QBrush(colour))
-        for r in self.rects:
-            p.drawRect(r)
-
-
-class LinksItem(pg.GraphicsObject):  # type: ignore[misc]
-    """Allen relations between clips as curved links from one clip's block to the other's."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.links: list[tuple[QPointF, QPointF, str]] = []
-        self.setZValue(5)
-
-    def set_links(self, links: list[tuple[QPointF, QPointF, str]]) -> None:
-        self.prepareGeometryChange()
-        self.links = links
-        self.update()
-
-    def boundingRect(self) -> QRectF:
-        out = QRectF()
-        for a, b, _ in self.links:
-            out = out.united(QRectF(a, b).normalized().adjusted(-1, -0.5, 1, 0.5))
-        return out
-
-    def paint(
-        self, p: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None
-    ) -> None:
-        px = _Pixels(p.transform())
-        p.save()
-        p.resetTransform()
-        p.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Link), 1.2, Qt.PenStyle.DotLine))
-        for a, b, label in self.links:
-            pa, pb = QPointF(px.x(a.x()), px.y(a.y())), QPointF(px.x(b.x()), px.y(b.y()))
-            path = QPainterPath(pa)
-            mid = (pa.x() + pb.x()) / 2
-            path.cubicTo(QPointF(mid, pa.y()), QPointF(mid, pb.y()), pb)
-            p.drawPath(path)
-            p.drawText((pa + pb) / 2, label)
-        p.restore()

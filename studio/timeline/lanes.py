@@ -2,6 +2,8 @@
 lane draws (its clips' spans, a speech clip's words, a key track's curves), and the commands the
 gestures on a lane make (move, trim, drop, paste). Pure Python, no Qt.
 
+A speech clip's span carries its synthesised audio's waveform envelope where there is one.
+
 Lane i covers y in [i, i + 1). Per character: a header row, then (unless collapsed) its body
 channels and its speech, viseme, expression and gesture tracks; then camera, light and music.
 """
@@ -10,7 +12,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,7 +21,12 @@ from studio.core.ids import next_id
 from studio.core.time import TimeExpr
 from studio.edit import Command, InsertClip, Macro, MoveKey, ResizeClip, SetClipField, SetKey
 from studio.engine.library import MotionLibrary
-from studio.engine.registration import channel_for, registration_row
+from studio.engine.registration import (
+    Conflict,
+    channel_for,
+    find_conflicts,
+    registration_row,
+)
 from studio.engine.temporal import solve_move
 from studio.model.content import ID_PREFIX, AnimationContent
 from studio.model.kinds import TrackKind
@@ -33,6 +40,7 @@ from studio.model.project import (
     track_id,
 )
 from studio.model.schedule import Schedule
+from studio.timeline.waveform import WaveformEnvelope
 
 
 @dataclass(frozen=True)
@@ -53,6 +61,8 @@ class ClipSpan:
     end_s: float
     loops: int = 1
     words: list[tuple[str, float, float]] = field(default_factory=list)
+    waveform: WaveformEnvelope | None = None
+    """A speech clip's audio (its first sample at `start_s`), or None."""
 
 
 @dataclass(frozen=True)
@@ -70,8 +80,9 @@ class KeyPoint:
 class LaneContent:
     """A lane's clips sorted by start (with the running maximum of their ends, so that the
     clips visible in a time window are found by bisection), and its key curves. The same
-    times are kept as numpy arrays (`start_arr`, `end_arr`, and `fancy`: the spans that loop or
-    carry words), for painting a window of thousands of clips without a Python loop."""
+    times are kept as numpy arrays (`start_arr`, `end_arr`, and `fancy`: the spans that loop,
+    carry words or a waveform), for painting a window of thousands of clips without a Python
+    loop."""
 
     spans: list[ClipSpan] = field(default_factory=list)
     starts: list[float] = field(default_factory=list)
@@ -87,13 +98,13 @@ class LaneContent:
     def set_spans(self, spans: Iterable[ClipSpan]) -> None:
         self.spans = sorted(spans, key=lambda s: s.start_s)
         self.starts = [s.start_s for s in self.spans]
-        running, self.max_end = float("-inf"), []
-        for s in self.spans:
-            running = max(running, s.end_s)
-            self.max_end.append(running)
         self.start_arr = np.array(self.starts, dtype=np.float64)
         self.end_arr = np.array([s.end_s for s in self.spans], dtype=np.float64)
-        self.fancy = np.array([s.loops > 1 or bool(s.words) for s in self.spans], dtype=bool)
+        self.max_end = np.maximum.accumulate(self.end_arr).tolist() if self.spans else []
+        self.fancy = np.array(
+            [s.loops > 1 or bool(s.words) or s.waveform is not None for s in self.spans],
+            dtype=bool,
+        )
 
     def visible(self, t0: float, t1: float) -> range:
         """Indices of the spans that may overlap [t0, t1]."""
@@ -138,15 +149,26 @@ def layout_lanes(project: Project, collapsed: frozenset[str] = frozenset()) -> l
     return lanes
 
 
-def lane_content(project: Project, schedule: Schedule, track: Track) -> LaneContent:
+def lane_content(
+    project: Project,
+    schedule: Schedule,
+    track: Track,
+    waveforms: Mapping[str, WaveformEnvelope] | None = None,
+) -> LaneContent:
+    """What `track`'s lane shows: its clips where the schedule puts them (speech with its words
+    and, where `waveforms` has one, its waveform), and its keys as curves."""
     content = LaneContent()
     spans = []
+    ranges, all_words, waves = schedule.clip_ranges, schedule.words, waveforms or {}
     for clip in track.clips:
-        r = schedule.clip_ranges.get(clip.id)
+        r = ranges.get(clip.id)
         if r is None:
             continue
-        words = [(w.text, w.start_s, w.end_s) for w in schedule.words.get(clip.id, [])]
-        spans.append(ClipSpan(clip.id, clip.name, r.start_s, r.end_s, clip.loops, words))
+        timed = all_words.get(clip.id)
+        words = [(w.text, w.start_s, w.end_s) for w in timed] if timed else []
+        spans.append(
+            ClipSpan(clip.id, clip.name, r.start_s, r.end_s, clip.loops, words, waves.get(clip.id))
+        )
     content.set_spans(spans)
     for i, key in enumerate(track.keys):
         t = schedule.key_times.get((track.id, i))
@@ -191,14 +213,79 @@ def key_drag_command(
     return Macro(f"Move key {index} of {track_id}", commands)
 
 
-def header_content(project: Project, schedule: Schedule, character_id: str) -> LaneContent:
+def header_content(
+    project: Project,
+    schedule: Schedule,
+    character_id: str,
+    waveforms: Mapping[str, WaveformEnvelope] | None = None,
+) -> LaneContent:
     """A collapsed character's header shows all its clips on one row."""
     content = LaneContent()
     spans = []
     for track in project.tracks_of(character_id):
-        spans.extend(lane_content(project, schedule, track).spans)
+        spans.extend(lane_content(project, schedule, track, waveforms).spans)
     content.set_spans(spans)
     return content
+
+
+class ConflictTexts(Mapping[str, str]):
+    """Clip id -> what its tooltip says of the registration conflicts it is in (its name, and
+    each clip it conflicts with on which joints). Each text is written when it is asked for:
+    a project where every clip conflicts has tens of thousands, and a tooltip shows one."""
+
+    def __init__(self, project: Project, conflicts: Iterable[Conflict]) -> None:
+        self._project = project
+        self._of: dict[str, list[Conflict]] = {}
+        for c in conflicts:
+            self._of.setdefault(c.a, []).append(c)
+            self._of.setdefault(c.b, []).append(c)
+
+    def __getitem__(self, clip_id: str) -> str:
+        found = self._of[clip_id]
+        parts = [
+            f"conflicts with {c.b if c.a == clip_id else c.a} on {', '.join(c.joints)}"
+            for c in found
+        ]
+        try:
+            name = self._project.clip(clip_id).name
+        except KeyError:  # removed since (the view rebuilds after every change)
+            name = clip_id
+        return f"{name} ({clip_id}): " + "; ".join(parts)
+
+    def __contains__(self, clip_id: object) -> bool:
+        return clip_id in self._of
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._of)
+
+    def __len__(self) -> int:
+        return len(self._of)
+
+
+def conflict_texts(project: Project, library: MotionLibrary, schedule: Schedule) -> ConflictTexts:
+    """The registration conflicts of `project`, as each clip's tooltip text."""
+    return ConflictTexts(project, find_conflicts(project, library, schedule))
+
+
+def relation_links(
+    project: Project, schedule: Schedule, lanes: list[Lane]
+) -> list[tuple[tuple[float, float], tuple[float, float], str]]:
+    """Each Allen relation between two shown clips as a link from the middle of one clip's
+    block (seconds, lane row) to the other's, with the relation's name."""
+    if not project.relations:
+        return []
+    rows = {lane.track_id: i for i, lane in enumerate(lanes) if lane.track_id}
+    row_of = {c.id: rows[t.id] for t, c in project.clips() if t.id in rows}
+    links = []
+    for r in project.relations:
+        ra, rb = schedule.clip_ranges.get(r.a), schedule.clip_ranges.get(r.b)
+        la, lb = row_of.get(r.a), row_of.get(r.b)
+        if ra is None or rb is None or la is None or lb is None:
+            continue
+        a = ((ra.start_s + ra.end_s) / 2, la + 0.5)
+        b = ((rb.start_s + rb.end_s) / 2, lb + 0.5)
+        links.append((a, b, r.relation.value))
+    return links
 
 
 # -- the edits lane gestures make (pure: the view pushes what these return) ------------------

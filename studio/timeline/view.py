@@ -1,6 +1,6 @@
-"""The timeline widget: one lane per track on a pyqtgraph plot, a time ruler, a draggable
-playhead, zoom and pan, and the gestures that become edits (drag to move or trim, Delete,
-drop an animation from the library).
+"""The timeline widget: the canvas (canvas.py: lanes, ruler, playhead, zoom and pan) and the
+gestures that become edits (drag to move or trim, Delete, copy and paste, drop an animation
+from the library).
 
 The view only reads the project. A drag is live on screen (a ghost item) and becomes ONE command
 on release: `solve_move` for a move (so related clips follow), ResizeClip for an edge, loops for
@@ -17,94 +17,30 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
-import pyqtgraph as pg
 from PySide6.QtCore import QMimeData, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import (
-    QBrush,
-    QDragEnterEvent,
-    QDragMoveEvent,
-    QDropEvent,
-    QKeyEvent,
-    QPalette,
-)
-from PySide6.QtWidgets import QApplication, QGraphicsRectItem, QWidget
+from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent, QKeyEvent
+from PySide6.QtWidgets import QApplication, QWidget
 
 from studio.edit import Command, InsertClip, Macro, RemoveClip
-from studio.engine.library import MotionLibrary
-from studio.engine.registration import find_conflicts
-from studio.model.project import Clip, Project
-from studio.model.schedule import Schedule
-from studio.timeline.items import (
-    LANE_FILL,
-    GhostItem,
-    LaneItem,
-    LinksItem,
-    cosmetic_pen,
-    palette_colour,
-)
+from studio.model.project import Clip
+from studio.timeline.canvas import EditTarget, TimelineCanvas
+from studio.timeline.items import LaneItem
 from studio.timeline.lanes import (
-    Lane,
-    LaneContent,
     drop_command,
-    header_content,
     key_drag_command,
-    lane_content,
-    layout_lanes,
     move_command,
     paste_command,
     trim_command,
 )
 
+__all__ = ["ANIMATION_MIME", "EditTarget", "TimelineView"]
+
 ANIMATION_MIME = "application/x-studio-animation"
 MOTION_SUFFIXES = (".bvh", ".wrl", ".x3d", ".gz")
 SNAP_PX = 6.0
-
-
-class EditTarget(Protocol):
-    """What the view needs of the session."""
-
-    @property
-    def project(self) -> Project: ...
-    @property
-    def schedule(self) -> Schedule: ...
-    @property
-    def library(self) -> MotionLibrary: ...
-    def push(self, command: Command) -> bool: ...
-    def select(self, clip_ids: Iterable[str]) -> None: ...
-
-
-class TimeAxis(pg.AxisItem):  # type: ignore[misc]
-    """The ruler: seconds, or frames when `frame_rate` is set."""
-
-    frame_rate: float | None = None
-
-    def tickStrings(self, values: list[float], scale: float, spacing: float) -> list[str]:
-        if self.frame_rate:
-            return [f"{round(v * self.frame_rate)}f" for v in values]
-        digits = 0 if spacing >= 1 else min(3, math.ceil(-math.log10(spacing)))
-        return [f"{v:.{digits}f}s" for v in values]
-
-
-MIN_VISIBLE_LANES = 16
-"""The timeline keeps at least this many lanes readable before it scrolls or zooms."""
-
-
-class LaneAxis(pg.AxisItem):  # type: ignore[misc]
-    """The lane names on the left."""
-
-    def __init__(self, orientation: str) -> None:
-        super().__init__(orientation)
-        self.labels: list[str] = []
-
-    def tickValues(self, minVal: float, maxVal: float, size: float) -> list[Any]:
-        return [(1.0, [i + 0.5 for i in range(len(self.labels))])]
-
-    def tickStrings(self, values: list[float], scale: float, spacing: float) -> list[str]:
-        return [self.labels[int(v)] if 0 <= int(v) < len(self.labels) else "" for v in values]
 
 
 @dataclasses.dataclass
@@ -126,179 +62,29 @@ class _KeyDrag:
     new_weight: float | None = None  # None: unchanged
 
 
-class TimelineView(pg.GraphicsView):  # type: ignore[misc]
-    """The multi-track timeline of a session's project."""
+class TimelineView(TimelineCanvas):
+    """The multi-track timeline of a session's project, with its editing gestures."""
 
     message = Signal(str)  # for the status bar
-    selectionChanged = Signal(object)  # frozenset of clip ids
-    playheadMoved = Signal(float)
     filesDropped = Signal(object)  # list[Path]
 
     def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("timelineView")
-        self.setToolTip("")
-        self.session = session
-        self.collapsed: frozenset[str] = frozenset()
-        self.selection: frozenset[str] = frozenset()
-        self.lanes: list[Lane] = []
-        self.items: list[LaneItem] = []
-        self.conflicts: dict[str, str] = {}
         self._drag: _Drag | None = None
         self._key_drag: _KeyDrag | None = None
         self._clipboard: list[tuple[str, Clip]] = []
-        self.time_axis = TimeAxis("top")
-        self.lane_axis = LaneAxis("left")
-        self.plot = pg.PlotItem(axisItems={"top": self.time_axis, "left": self.lane_axis})
-        self.plot.hideAxis("bottom")
-        self.plot.showAxis("top")
-        self.plot.setMenuEnabled(False)
-        self.plot.hideButtons()
-        self.view_box = self.plot.getViewBox()
-        self.view_box.invertY(True)
-        self.view_box.setMouseEnabled(x=True, y=False)
-        self.view_box.disableAutoRange()
-        self.setCentralItem(self.plot)
-        self.setBackground(palette_colour(QPalette.ColorRole.Base))
-        self.ghost = GhostItem()
-        self.links = LinksItem()
-        self.playhead = pg.InfiniteLine(0.0, 90, movable=True)
-        self.playhead.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Highlight), 2.0))
-        self.playhead.setToolTip("The playhead: drag it to scrub")
-        self.playhead.setZValue(20)
-        self.playhead.sigDragged.connect(lambda line: self._on_playhead(line.value()))
-        self.playhead.sigPositionChangeFinished.connect(
-            lambda line: self._on_playhead(line.value())
-        )
-        self.band = QGraphicsRectItem()  # the rubber band, in view coordinates
-        self.band.setPen(cosmetic_pen(palette_colour(QPalette.ColorRole.Highlight), 1.0))
-        self.band.setBrush(QBrush(palette_colour(QPalette.ColorRole.Highlight, 60)))
-        self.band.setZValue(15)
-        self.band.setVisible(False)
-        for item in (self.ghost, self.links, self.playhead, self.band):
-            self.plot.addItem(item, ignoreBounds=True)
+        super().__init__(session, parent)
+        self.setObjectName("timelineView")
         self.setAcceptDrops(True)
-        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        self.rebuild()
-        self.zoom_to_fit()
 
-    # -- building what is shown -------------------------------------------------------
-    def set_collapsed(self, collapsed: bool) -> None:
-        """Show each character as one header row (all its clips on it), or its tracks."""
-        ids = frozenset(c.id for c in self.session.project.characters) if collapsed else frozenset()
-        if ids != self.collapsed:
-            self.collapsed = ids
-            self.rebuild()
-
-    def rebuild(self) -> None:
-        """Lay the lanes out again and refresh every lane's clips (after any change)."""
-        project, schedule = self.session.project, self.session.schedule
-        lanes = layout_lanes(project, self.collapsed)
-        if lanes != self.lanes:
-            for item in self.items:
-                self.plot.removeItem(item)
-            self.items = []
-            for row, lane in enumerate(lanes):
-                item = LaneItem(row, LaneContent(), lane.track_id is None)
-                item.sigPressed.connect(self._on_pressed)
-                item.sigDragStarted.connect(self._on_drag_started)
-                item.sigDragged.connect(self.update_drag)
-                item.sigDragFinished.connect(self.finish_drag)
-                item.sigEmptyClicked.connect(lambda: self.select([]))
-                item.sigBand.connect(self._on_band)
-                item.sigKeyDragStarted.connect(self._on_key_drag_started)
-                item.sigKeyDragged.connect(self.update_key_drag)
-                item.sigKeyDragFinished.connect(self.finish_key_drag)
-                self.plot.addItem(item, ignoreBounds=True)
-                self.items.append(item)
-            self.lanes = lanes
-            self.lane_axis.labels = [lane.label for lane in lanes]
-            self.lane_axis.setWidth(self._label_width())
-            self.lane_axis.picture = None
-            self.lane_axis.update()
-            self.view_box.setLimits(yMin=0, yMax=max(1, len(lanes)))
-            self.view_box.setYRange(0, max(1, len(lanes)), padding=0)
-            # Lanes stay readable: at least a text line each (up to a screenful of them).
-            line = self.fontMetrics().height() + 4
-            self.setMinimumHeight(min(len(lanes), MIN_VISIBLE_LANES) * line + 3 * line)
-        self._refresh_contents(project, schedule)
-
-    def _label_width(self) -> int:
-        metrics = self.fontMetrics()
-        widest = max(
-            (metrics.horizontalAdvance(label) for label in self.lane_axis.labels), default=40
-        )
-        return int(widest + metrics.averageCharWidth() * 3)
-
-    def _refresh_contents(self, project: Project, schedule: Schedule) -> None:
-        self.conflicts = self._conflict_texts(project, schedule)
-        for item, lane in zip(self.items, self.lanes, strict=True):
-            if lane.track_id is not None:
-                content = lane_content(project, schedule, project.track(lane.track_id))
-            elif lane.character_id in self.collapsed:
-                content = header_content(project, schedule, lane.character_id or "")
-            else:
-                content = LaneContent()
-            item.conflicts = self.conflicts
-            item.selected = self.selection
-            item.set_content(content)
-        self._refresh_links(project, schedule)
-
-    def _conflict_texts(self, project: Project, schedule: Schedule) -> dict[str, str]:
-        texts: dict[str, list[str]] = {}
-        for c in find_conflicts(project, self.session.library, schedule):
-            joints = ", ".join(c.joints)
-            texts.setdefault(c.a, []).append(f"conflicts with {c.b} on {joints}")
-            texts.setdefault(c.b, []).append(f"conflicts with {c.a} on {joints}")
-        return {
-            cid: f"{project.clip(cid).name} ({cid}): " + "; ".join(t) for cid, t in texts.items()
-        }
-
-    def _refresh_links(self, project: Project, schedule: Schedule) -> None:
-        rows = {lane.track_id: i for i, lane in enumerate(self.lanes) if lane.track_id}
-        links = []
-        for r in project.relations:
-            try:
-                ra, rb = schedule.clip_ranges[r.a], schedule.clip_ranges[r.b]
-                la, lb = rows[project.find_clip(r.a)[0].id], rows[project.find_clip(r.b)[0].id]
-            except KeyError:
-                continue
-            a = QPointF((ra.start_s + ra.end_s) / 2, la + 0.5)
-            b = QPointF((rb.start_s + rb.end_s) / 2, lb + 0.5)
-            links.append((a, b, r.relation.value))
-        self.links.set_links(links)
-
-    # -- zoom, playhead, selection ----------------------------------------------------
-    def zoom_to_fit(self) -> None:
-        duration = max(1.0, self.session.schedule.duration_s)
-        self.view_box.setXRange(0.0, duration, padding=0.02)
-
-    def set_playhead(self, t_s: float) -> None:
-        if abs(self.playhead.value() - t_s) > 1e-9:
-            self.playhead.setValue(t_s)
-
-    def _on_playhead(self, t: float) -> None:
-        self.playheadMoved.emit(max(0.0, float(t)))
-
-    def select(self, clip_ids: list[str] | frozenset[str]) -> None:
-        self.selection = frozenset(clip_ids)
-        for item in self.items:
-            item.selected = self.selection
-            item.update()
-        self.selectionChanged.emit(self.selection)
-
-    def _on_pressed(self, item: LaneItem, clip_id: str, modifiers: Any) -> None:
-        mods = Qt.KeyboardModifier(modifiers)
-        if mods & (Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier):
-            self.select(self.selection ^ {clip_id})
-        else:
-            self.select([clip_id])
-
-    def clip_tooltip(self, clip_id: str) -> str:
-        return self.conflicts.get(clip_id, "")
-
-    def lane_of(self, track: str) -> int:
-        return next(i for i, lane in enumerate(self.lanes) if lane.track_id == track)
+    def _connect_lane(self, item: LaneItem) -> None:
+        super()._connect_lane(item)
+        item.sigDragStarted.connect(self._on_drag_started)
+        item.sigDragged.connect(self.update_drag)
+        item.sigDragFinished.connect(self.finish_drag)
+        item.sigBand.connect(self._on_band)
+        item.sigKeyDragStarted.connect(self._on_key_drag_started)
+        item.sigKeyDragged.connect(self.update_key_drag)
+        item.sigKeyDragFinished.connect(self.finish_key_drag)
 
     # -- dragging clips: live ghost, one command on release ---------------------------
     def _on_drag_started(self, item: LaneItem, clip_id: str, part: str) -> None:
@@ -412,22 +198,6 @@ class TimelineView(pg.GraphicsView):  # type: ignore[misc]
         self.select(frozenset(ids))
         self.session.select(self.selection)
         return self.selection
-
-    def clips_in(self, rect: QRectF) -> set[str]:
-        """The clips whose blocks intersect `rect` (view coordinates)."""
-        t0, t1 = rect.left(), rect.right()
-        top, bottom = rect.top(), rect.bottom()
-        ids: set[str] = set()
-        for item in self.items:
-            block_top = item.row + (1 - LANE_FILL) / 2
-            if bottom < block_top or top > block_top + LANE_FILL:
-                continue
-            content = item.content
-            for i in content.visible(t0, t1):
-                s = content.spans[i]
-                if s.start_s <= t1 and s.end_s >= t0:
-                    ids.add(s.clip_id)
-        return ids
 
     # -- dragging keys: live on the lane, one command on release ----------------------
     def _on_key_drag_started(self, item: LaneItem, index: int) -> None:

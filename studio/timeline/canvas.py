@@ -1,0 +1,286 @@
+"""The timeline's canvas: one lane per track on a pyqtgraph plot, a time ruler, a draggable
+playhead, zoom and pan, and selection; what each lane shows is rebuilt from the session after
+every change. `TimelineView` (view.py) adds the gestures that become edits.
+
+The speech lane draws each clip's synthesised waveform behind its words (`show_waveforms`);
+the envelopes are built once per clip and kept while its audio is unchanged. The colours come
+from the widget's palette and follow it when the theme changes at run time (`changeEvent`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Protocol
+
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush
+from PySide6.QtWidgets import QGraphicsRectItem, QWidget
+
+from studio.edit import Command
+from studio.engine.library import MotionLibrary
+from studio.model.project import Project
+from studio.model.schedule import Schedule
+from studio.timeline.axes import LaneAxis, TimeAxis
+from studio.timeline.items import LANE_FILL, LaneItem
+from studio.timeline.lanes import (
+    Lane,
+    LaneContent,
+    conflict_texts,
+    header_content,
+    lane_content,
+    layout_lanes,
+    relation_links,
+)
+from studio.timeline.overlays import GhostItem, LinksItem
+from studio.timeline.painting import TimelineColours, cosmetic_pen
+from studio.timeline.waveform import WaveformEnvelope, WaveformStore
+
+if TYPE_CHECKING:
+    from studio.speech.project_speech import ProjectSpeech
+
+MIN_VISIBLE_LANES = 16
+"""The timeline keeps at least this many lanes readable before it scrolls or zooms."""
+_PALETTE_EVENTS = (QEvent.Type.PaletteChange, QEvent.Type.ApplicationPaletteChange)
+
+
+class EditTarget(Protocol):
+    """What the view needs of the session."""
+
+    @property
+    def project(self) -> Project: ...
+    @property
+    def schedule(self) -> Schedule: ...
+    @property
+    def speech(self) -> ProjectSpeech | None: ...
+    @property
+    def library(self) -> MotionLibrary: ...
+    def push(self, command: Command) -> bool: ...
+    def select(self, clip_ids: Iterable[str]) -> None: ...
+
+
+class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
+    """The lanes of a session's project, its ruler, playhead and selection (read only)."""
+
+    selectionChanged = Signal(object)  # frozenset of clip ids
+    playheadMoved = Signal(float)
+    _built = False  # palette events come while pyqtgraph sets the widget up: wait for the end
+
+    def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setToolTip("")
+        self.session = session
+        self.collapsed: frozenset[str] = frozenset()
+        self.selection: frozenset[str] = frozenset()
+        self.lanes: list[Lane] = []
+        self.items: list[LaneItem] = []
+        self.conflicts: Mapping[str, str] = {}
+        self._show_waveforms = True
+        self._waveforms = WaveformStore()
+        self.colours = TimelineColours.of(self.palette())
+        self.time_axis = TimeAxis("top")
+        self.lane_axis = LaneAxis("left")
+        self.plot = pg.PlotItem(axisItems={"top": self.time_axis, "left": self.lane_axis})
+        self.plot.hideAxis("bottom")
+        self.plot.showAxis("top")
+        self.plot.setMenuEnabled(False)
+        self.plot.hideButtons()
+        self.view_box = self.plot.getViewBox()
+        self.view_box.invertY(True)
+        self.view_box.setMouseEnabled(x=True, y=False)
+        self.view_box.disableAutoRange()
+        self.setCentralItem(self.plot)
+        self.ghost = GhostItem()
+        self.links = LinksItem()
+        self.playhead = pg.InfiniteLine(0.0, 90, movable=True)
+        self.playhead.setToolTip("The playhead: drag it to scrub")
+        self.playhead.setZValue(20)
+        self.playhead.sigDragged.connect(lambda line: self._on_playhead(line.value()))
+        self.playhead.sigPositionChangeFinished.connect(
+            lambda line: self._on_playhead(line.value())
+        )
+        self.band = QGraphicsRectItem()  # the rubber band, in view coordinates
+        self.band.setZValue(15)
+        self.band.setVisible(False)
+        for item in (self.ghost, self.links, self.playhead, self.band):
+            self.plot.addItem(item, ignoreBounds=True)
+        self._apply_colours()
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.rebuild()
+        self.zoom_to_fit()
+        self._built = True
+
+    # -- the theme --------------------------------------------------------------------
+    def changeEvent(self, ev: QEvent) -> None:
+        super().changeEvent(ev)
+        # A closed pyqtgraph view has cleared its scene (the items are gone) but still hears
+        # of palette changes while it waits to be deleted.
+        if ev.type() in _PALETTE_EVENTS and self._built and not self.closed:
+            self.follow_palette()
+
+    def follow_palette(self) -> None:
+        """Take the colours of the view's palette again (a light or dark theme switched at run
+        time): lane images and axis pictures are dropped and everything repainted."""
+        colours = TimelineColours.of(self.palette())
+        if colours.palette_key == self.colours.palette_key:
+            return  # PaletteChange and ApplicationPaletteChange both come for one switch
+        self.colours = colours
+        self._apply_colours()
+
+    def _apply_colours(self) -> None:
+        c = self.colours
+        self.setBackground(c.background)
+        self.playhead.setPen(cosmetic_pen(c.highlight, 2.0))
+        self.band.setPen(cosmetic_pen(c.highlight, 1.0))
+        self.band.setBrush(QBrush(c.band_fill))
+        for axis in (self.time_axis, self.lane_axis):
+            axis.setPen(cosmetic_pen(c.axis_line))
+            axis.setTextPen(cosmetic_pen(c.axis_text))
+            axis.picture = None
+            axis.update()
+        for overlay in (self.ghost, self.links):
+            overlay.colours = c
+            overlay.update()
+        for item in self.items:
+            item.set_colours(c)
+        self.viewport().update()
+
+    # -- building what is shown -------------------------------------------------------
+    def set_collapsed(self, collapsed: bool) -> None:
+        """Show each character as one header row (all its clips on it), or its tracks."""
+        ids = frozenset(c.id for c in self.session.project.characters) if collapsed else frozenset()
+        if ids != self.collapsed:
+            self.collapsed = ids
+            self.rebuild()
+
+    @property
+    def show_waveforms(self) -> bool:
+        """Whether speech clips show their synthesised audio's waveform behind the words."""
+        return self._show_waveforms
+
+    @show_waveforms.setter
+    def show_waveforms(self, show: bool) -> None:
+        if show != self._show_waveforms:
+            self._show_waveforms = show
+            self.rebuild()
+
+    def rebuild(self) -> None:
+        """Lay the lanes out again and refresh every lane's clips (after any change)."""
+        project, schedule = self.session.project, self.session.schedule
+        lanes = layout_lanes(project, self.collapsed)
+        if lanes != self.lanes:
+            self._make_lane_items(lanes)
+        self._refresh_contents(project, schedule)
+
+    def _make_lane_items(self, lanes: list[Lane]) -> None:
+        for item in self.items:
+            self.plot.removeItem(item)
+        self.items = []
+        for row, lane in enumerate(lanes):
+            item = LaneItem(row, LaneContent(), lane.track_id is None, self.colours)
+            self._connect_lane(item)
+            self.plot.addItem(item, ignoreBounds=True)
+            self.items.append(item)
+        self.lanes = lanes
+        self.lane_axis.labels = [lane.label for lane in lanes]
+        self.lane_axis.setWidth(self._label_width())
+        self.lane_axis.picture = None
+        self.lane_axis.update()
+        self.view_box.setLimits(yMin=0, yMax=max(1, len(lanes)))
+        self.view_box.setYRange(0, max(1, len(lanes)), padding=0)
+        # Lanes stay readable: at least a text line each (up to a screenful of them).
+        line = self.fontMetrics().height() + 4
+        self.setMinimumHeight(min(len(lanes), MIN_VISIBLE_LANES) * line + 3 * line)
+
+    def _connect_lane(self, item: LaneItem) -> None:
+        """Listen to a new lane's clicks (the editing view adds its drags)."""
+        item.sigPressed.connect(self._on_pressed)
+        item.sigEmptyClicked.connect(lambda: self.select([]))
+
+    def _label_width(self) -> int:
+        metrics = self.fontMetrics()
+        widest = max(
+            (metrics.horizontalAdvance(label) for label in self.lane_axis.labels), default=40
+        )
+        return int(widest + metrics.averageCharWidth() * 3)
+
+    def waveforms(self) -> dict[str, WaveformEnvelope]:
+        """Each synthesised speech clip's waveform envelope (none where there is no engine, or
+        with `show_waveforms` off); built once per clip and kept while its audio is the same."""
+        if not self._show_waveforms:
+            return {}  # the store keeps its envelopes for when they are shown again
+        speech = self.session.speech
+        if speech is None:
+            return self._waveforms.update({})
+        return self._waveforms.update(
+            {cid: (r.samples, r.sample_rate) for cid, r in speech.results.items()}
+        )
+
+    def _refresh_contents(self, project: Project, schedule: Schedule) -> None:
+        self.conflicts = conflict_texts(project, self.session.library, schedule)
+        waves = self.waveforms()
+        for item, lane in zip(self.items, self.lanes, strict=True):
+            if lane.track_id is not None:
+                track = project.track(lane.track_id)
+                content = lane_content(project, schedule, track, waves)
+            elif lane.character_id in self.collapsed:
+                content = header_content(project, schedule, lane.character_id or "", waves)
+            else:
+                content = LaneContent()
+            item.conflicts = self.conflicts
+            item.selected = self.selection
+            item.set_content(content)
+        self.links.set_links(
+            [
+                (QPointF(*a), QPointF(*b), label)
+                for a, b, label in relation_links(project, schedule, self.lanes)
+            ]
+        )
+
+    # -- zoom, playhead, selection ----------------------------------------------------
+    def zoom_to_fit(self) -> None:
+        duration = max(1.0, self.session.schedule.duration_s)
+        self.view_box.setXRange(0.0, duration, padding=0.02)
+
+    def set_playhead(self, t_s: float) -> None:
+        if abs(self.playhead.value() - t_s) > 1e-9:
+            self.playhead.setValue(t_s)
+
+    def _on_playhead(self, t: float) -> None:
+        self.playheadMoved.emit(max(0.0, float(t)))
+
+    def select(self, clip_ids: list[str] | frozenset[str]) -> None:
+        self.selection = frozenset(clip_ids)
+        for item in self.items:
+            item.selected = self.selection
+            item.update()
+        self.selectionChanged.emit(self.selection)
+
+    def _on_pressed(self, item: LaneItem, clip_id: str, modifiers: Any) -> None:
+        mods = Qt.KeyboardModifier(modifiers)
+        if mods & (Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier):
+            self.select(self.selection ^ {clip_id})
+        else:
+            self.select([clip_id])
+
+    def clip_tooltip(self, clip_id: str) -> str:
+        return self.conflicts.get(clip_id, "")
+
+    def lane_of(self, track: str) -> int:
+        return next(i for i, lane in enumerate(self.lanes) if lane.track_id == track)
+
+    def clips_in(self, rect: QRectF) -> set[str]:
+        """The clips whose blocks intersect `rect` (view coordinates)."""
+        t0, t1 = rect.left(), rect.right()
+        top, bottom = rect.top(), rect.bottom()
+        ids: set[str] = set()
+        for item in self.items:
+            block_top = item.row + (1 - LANE_FILL) / 2
+            if bottom < block_top or top > block_top + LANE_FILL:
+                continue
+            content = item.content
+            for i in content.visible(t0, t1):
+                s = content.spans[i]
+                if s.start_s <= t1 and s.end_s >= t0:
+                    ids.add(s.clip_id)
+        return ids
