@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from studio.core.time import TIME_TOLERANCE_S
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import Motion
@@ -103,28 +104,38 @@ def find_conflicts(project: Project, library: MotionLibrary, schedule: Schedule)
     """Every pair of overlapping clips of one character holding a joint at 2 in both rows.
 
     A sweep over the clips sorted by start compares each clip only with those that begin
-    before it ends, so a long timeline costs its overlaps, not all its pairs."""
+    before it ends, so a long timeline costs its overlaps, not all its pairs; each animation's
+    held joints are worked out once."""
     found: list[Conflict] = []
+    held: dict[str, frozenset[str]] = {}  # by animation: the joints its row holds at 2
     for character in project.characters:
         clips = body_clips(project, character.id)
-        rows = rows_of(project, library, clips)
-        timed = sorted(
-            (c for c in clips if c.id in rows and c.id in schedule.clip_ranges),
-            key=lambda c: schedule.clip_ranges[c.id].start_s,
-        )
-        essential = {cid: {j for j, v in row.items() if v == 2} for cid, row in rows.items()}
-        order = {c.id: n for n, c in enumerate(clips)}
+        timed: list[tuple[float, float, int, frozenset[str]]] = []
+        for n, clip in enumerate(clips):
+            span = schedule.clip_ranges.get(clip.id)
+            assert isinstance(clip.content, AnimationContent)
+            name = clip.content.animation
+            if span is None or library.get(name) is None:
+                continue
+            if name not in held:
+                row = rows_of(project, library, [clip])[clip.id]
+                held[name] = frozenset(j for j, v in row.items() if v == 2)
+            timed.append((span.start_s, span.end_s, n, held[name]))
+        timed.sort(key=lambda x: x[0])
         pairs: list[tuple[int, int, tuple[str, ...]]] = []
-        for i, a in enumerate(timed):
-            ra = schedule.clip_ranges[a.id]
-            for b in timed[i + 1 :]:
-                rb = schedule.clip_ranges[b.id]
-                if rb.start_s >= ra.end_s:
-                    break
-                shared = essential[a.id] & essential[b.id]
-                if shared and ra.overlaps(rb):
-                    first, second = sorted((order[a.id], order[b.id]))
-                    pairs.append((first, second, tuple(sorted(shared))))
+        count = len(timed)
+        for i in range(count):
+            start_a, end_a, na, joints_a = timed[i]
+            j = i + 1
+            while j < count and timed[j][0] < end_a:
+                start_b, end_b, nb, joints_b = timed[j]
+                j += 1
+                # TimeRange.overlaps: they share more than an instant.
+                if not (start_a < end_b - TIME_TOLERANCE_S and start_b < end_a - TIME_TOLERANCE_S):
+                    continue
+                shared = joints_a & joints_b
+                if shared:
+                    pairs.append((min(na, nb), max(na, nb), tuple(sorted(shared))))
         for first, second, joints in sorted(pairs):
             found.append(Conflict(character.id, clips[first].id, clips[second].id, joints))
     return found
