@@ -260,8 +260,10 @@ def _music_cues(
     for i, (start, v) in enumerate(segments):
         end = segments[i + 1][0] if i + 1 < len(segments) else duration_s
         valence = names[v]
-        modes = r.music[valence].modes if valence in r.music else ()
-        piece = library.choose(valence, seed, modes)
+        rule = r.music.get(valence)
+        piece = library.choose(
+            valence, seed, rule.modes if rule else (), rule.tempo_bpm if rule else None
+        )
         if piece is None or end - start <= EPS:
             continue
         content = MusicContent(piece.name, valence, piece.tempo_bpm, r.timing["music_fade_s"])

@@ -40,6 +40,8 @@ TARGET_LENGTH_S = 24.0
 SYNTH_VERSION = 1
 METADATA_FILE = "library.json"
 USER_METADATA_FILE = "music.json"
+TEMPO_TOLERANCE = 0.1
+"""Pieces within this share of the rules' tempo count as at that tempo."""
 BUILTIN_TEMPO_BPM = {Valence.POSITIVE: 132.0, Valence.NEUTRAL: 100.0, Valence.NEGATIVE: 66.0}
 PACE = {Valence.POSITIVE: "fast", Valence.NEUTRAL: "medium", Valence.NEGATIVE: "slow"}
 PROGRESSION = {  # chord roots (semitones above the key) and chord kinds, one chord per bar
@@ -222,15 +224,26 @@ class MusicLibrary:
                 return p
         raise KeyError(name)
 
-    def choose(self, valence: Valence, seed: int, modes: Iterable[str] = ()) -> MusicPiece | None:
-        """A piece of that valence (of a preferred mode if there is one), the same for the
-        same seed; the piece of the nearest valence when none has it; None when empty."""
+    def choose(
+        self,
+        valence: Valence,
+        seed: int,
+        modes: Iterable[str] = (),
+        tempo_bpm: float | None = None,
+    ) -> MusicPiece | None:
+        """A piece of that valence (of a preferred mode if there is one, and of those the ones
+        within TEMPO_TOLERANCE of `tempo_bpm`, or the nearest), the same for the same seed; the
+        piece of the nearest valence when none has it; None when empty."""
         order = [valence, Valence.NEUTRAL, *Valence]
         for v in order:
             same = sorted((p for p in self.pieces if p.valence is v), key=lambda p: p.name)
             if same:
                 wanted = set(modes)
                 preferred = [p for p in same if p.mode in wanted] or same
+                if tempo_bpm is not None:
+                    near = max(min(abs(p.tempo_bpm - tempo_bpm) for p in preferred),
+                               TEMPO_TOLERANCE * tempo_bpm)  # fmt: skip
+                    preferred = [p for p in preferred if abs(p.tempo_bpm - tempo_bpm) <= near]
                 return preferred[seed % len(preferred)]
         return None
 

@@ -142,6 +142,18 @@ def _numbers(table: Mapping[str, Any], key: str) -> dict[str, float]:
     return {k: _number(v, f"{key}.{k}") for k, v in section.items()}
 
 
+POSITIVE_TIMING = ("sample_hz",)
+"""Timing entries that divide: zero would leave the director nothing to sample."""
+
+
+def _timing(table: Mapping[str, Any]) -> dict[str, float]:
+    timing = _numbers(table, "timing")
+    for key in POSITIVE_TIMING:
+        if key in timing and timing[key] <= 0:
+            raise DirectorRulesError(f"director rules: timing.{key} must be above 0, not 0")
+    return timing
+
+
 def _music(section: Any) -> dict[Valence, MusicRule]:
     if not isinstance(section, Mapping):
         raise DirectorRulesError("director rules: 'music' must be an object")
@@ -152,7 +164,11 @@ def _music(section: Any) -> dict[Valence, MusicRule]:
             raise DirectorRulesError(f"director rules: music.{name} must be an object")
         tempo = _number(rule.get("tempo_bpm"), f"music.{name}.tempo_bpm", 1.0, 400.0)
         modes = rule.get("modes", [])
-        out[valence] = MusicRule(tempo, tuple(str(m) for m in modes))
+        if not isinstance(modes, list) or not all(isinstance(m, str) for m in modes):
+            raise DirectorRulesError(
+                f"director rules: music.{name}.modes must be a list of names, not {modes!r}"
+            )
+        out[valence] = MusicRule(tempo, tuple(modes))
     return out
 
 
@@ -171,7 +187,7 @@ def parse(table: Mapping[str, Any]) -> DirectorRules:
             music=_music(table["music"]),
             mood_time_constant_s=_number(mood["time_constant_s"], "mood.time_constant_s"),
             mood_valence_threshold=_number(mood["valence_threshold"], "mood.valence_threshold"),
-            timing=_numbers(table, "timing"),
+            timing=_timing(table),
             priority=_numbers(table, "priority"),
         )
     except (KeyError, AttributeError, TypeError) as e:

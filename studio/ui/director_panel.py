@@ -1,67 +1,108 @@
-"""The environment director panel: the points of interest with their priority and strongest
-emotion at the playhead, keying what a character feels, the rules table (read-only), the shot,
-light and music at the playhead with the rule that chose them, "Direct" (one undoable macro)
-and pinning a shot.
+"""The environment director panel: the shot, light and music at the playhead and the rule behind
+them, "Direct" (one undoable macro) and pinning a shot; the points of interest at the playhead,
+their priorities and the characters' emotions over time (studio/ui/director_plot.py), keying or
+removing what a character feels; and the editable rules table (studio/ui/director_rules.py).
+
+What the director sees is sampled again after each change; a playhead move only moves the
+plots' line and lists the points at the new time.
 """
 
 from __future__ import annotations
 
-import json
-from typing import Any
+import itertools
 
+import numpy as np
 from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
     QHBoxLayout,
     QLabel,
     QPushButton,
+    QTabWidget,
     QTreeWidget,
     QTreeWidgetItem,
     QVBoxLayout,
     QWidget,
 )
 
-from studio.core.time import TimeExpr
-from studio.edit import SetContentField, SetKey
-from studio.model.content import CameraShotContent
-from studio.model.kinds import Emotion, TrackKind
+from studio.core.time import TIME_TOLERANCE_S, TimeExpr
+from studio.edit import RemoveKey, SetContentField, SetKey
+from studio.model.content import CameraShotContent, LightContent, MusicContent
+from studio.model.kinds import Emotion, LightRole, TrackKind
 from studio.model.project import Clip, EmotionKey
+from studio.ui.director_plot import DirectorPlot, DirectorSamples, sample_director
+from studio.ui.director_rules import RulesEditor
 from studio.ui.session import Session
-
-
-def _fill(parent: QTreeWidget | QTreeWidgetItem, key: str, value: Any) -> None:
-    if isinstance(value, dict):
-        item = QTreeWidgetItem(parent, [key, ""])
-        for k, v in value.items():
-            _fill(item, str(k), v)
-    else:
-        text = json.dumps(value) if not isinstance(value, str) else value
-        item = QTreeWidgetItem(parent, [key, text])
-        item.setToolTip(1, text)
 
 
 class DirectorPanel(QWidget):
     def __init__(self, session: Session, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
+        self.samples: DirectorSamples | None = None
+        self.problem = ""
+        self.direct_button = QPushButton("&Direct", self)
+        self.direct_button.setToolTip(
+            "Regenerate the camera, light and music tracks from the rules (one undo step)"
+        )
+        self.pin_button = QPushButton("&Pin shot", self)
+        self.pin_button.setToolTip("Keep the shot at the playhead when directing again")
         self.now = QLabel(self)
         self.now.setObjectName("directorNow")
         self.now.setWordWrap(True)
-        self.now.setToolTip("The shot, light and music at the playhead, and the rule behind each")
-        self.direct_button = QPushButton("&Direct", self)
-        self.direct_button.setToolTip("Regenerate the camera, light and music tracks (undoable)")
-        self.pin_button = QPushButton("&Pin shot", self)
-        self.pin_button.setToolTip("Keep the shot at the playhead when directing again")
-        self.rules = QTreeWidget(self)
-        self.rules.setObjectName("directorRules")
-        self.rules.setHeaderLabels(["Rule", "Value"])
-        self.rules.setToolTip("The director's rules (studio/data/director_rules.json), read-only")
+        self.now.setToolTip("The shot, light and music at the playhead, and the rule behind them")
         self.points = QTreeWidget(self)
         self.points.setObjectName("directorPoints")
         self.points.setHeaderLabels(["Point of interest", "Priority", "Strongest emotion"])
         self.points.setToolTip("What competes for the camera at the playhead (highest first)")
+        self.points.setRootIsDecorated(False)
+        self.plot = DirectorPlot(self)
+        self.rules_editor = RulesEditor(session, self)
+        self.rules = self.rules_editor.tree
+        self.tabs = QTabWidget(self)
+        self.tabs.setObjectName("directorTabs")
+        self.tabs.setToolTip("Ctrl+Tab moves between the tabs")
+        self.tabs.addTab(self.points, "Poi&nts")
+        self.tabs.addTab(self.plot, "&Over time")
+        self.tabs.addTab(self.rules_editor, "R&ules")
+        self.tabs.setTabToolTip(0, "The points of interest at the playhead")
+        self.tabs.setTabToolTip(1, "Priorities and emotions over the whole project")
+        self.tabs.setTabToolTip(2, "The director's rules: edit them for this project")
+        self._make_feel_row()
+        buttons = QHBoxLayout()
+        buttons.addWidget(self.direct_button)
+        buttons.addWidget(self.pin_button)
+        feel = QHBoxLayout()
+        for w in (
+            self.feel_who,
+            self.feel_what,
+            self.feel_how,
+            self.feel_button,
+            self.unfeel_button,
+        ):
+            feel.addWidget(w)
+        layout = QVBoxLayout(self)
+        layout.addLayout(buttons)
+        layout.addWidget(self.now)
+        layout.addWidget(self.tabs, 1)
+        layout.addLayout(feel)
+        # The tab bar before the page it shows, then the emotion row (creation order differs).
+        chain = [self.direct_button, self.pin_button, self.tabs, self.points, self.rules]
+        chain += [*self.rules_editor.buttons, self.feel_who, self.feel_what, self.feel_how]
+        chain += [self.feel_button, self.unfeel_button]
+        for first, second in itertools.pairwise(chain):
+            QWidget.setTabOrder(first, second)
+        self.direct_button.clicked.connect(self.direct)
+        self.pin_button.clicked.connect(self.pin_at_playhead)
+        self.plot.playheadMoved.connect(session.set_playhead)
+        session.playhead_changed.connect(self._on_playhead)
+        session.changed.connect(lambda _c: self.recompute())
+        session.reset.connect(self.recompute)
+        self.recompute()
+
+    def _make_feel_row(self) -> None:
         self.feel_who = QComboBox(self)
-        self.feel_who.setToolTip("Whose emotion to key")
+        self.feel_who.setToolTip("Whose emotion to key or remove")
         self.feel_what = QComboBox(self)
         self.feel_what.addItems([e.value for e in Emotion])
         self.feel_what.setToolTip("What the character feels (shown on the face or not)")
@@ -70,43 +111,37 @@ class DirectorPanel(QWidget):
         self.feel_how.setSingleStep(0.1)
         self.feel_how.setValue(0.8)
         self.feel_how.setToolTip("How strongly, 0 to 1")
-        self.feel_button = QPushButton("&Key emotion", self)
+        self.feel_button = QPushButton("Key e&motion", self)
         self.feel_button.setToolTip("Key this emotion at the playhead (undoable)")
-        buttons = QHBoxLayout()
-        buttons.addWidget(self.direct_button)
-        buttons.addWidget(self.pin_button)
-        feel = QHBoxLayout()
-        for w in (self.feel_who, self.feel_what, self.feel_how, self.feel_button):
-            feel.addWidget(w)
-        layout = QVBoxLayout(self)
-        layout.addLayout(buttons)
-        layout.addWidget(self.now)
-        layout.addWidget(self.points, 1)
-        layout.addLayout(feel)
-        layout.addWidget(self.rules, 1)
+        self.unfeel_button = QPushButton("Re&move key", self)
+        self.unfeel_button.setToolTip(
+            "Remove the character's key of this emotion at the playhead (undoable)"
+        )
         self.feel_button.clicked.connect(self.key_emotion)
-        self.direct_button.clicked.connect(self.direct)
-        self.pin_button.clicked.connect(self.pin_at_playhead)
-        session.playhead_changed.connect(lambda _t: self.show_now())
-        session.changed.connect(lambda _c: self.show_now())
-        session.reset.connect(self.show_rules)
-        session.reset.connect(self._fill_cast)
-        session.changed.connect(lambda _c: self._fill_cast())
+        self.unfeel_button.clicked.connect(self.remove_emotion_key)
+        self.feel_who.currentIndexChanged.connect(lambda _i: self._enable_keys())
+        self.feel_what.currentIndexChanged.connect(lambda _i: self._enable_keys())
+
+    # -- what the director sees ------------------------------------------------------------
+    def recompute(self) -> None:
+        """Sample the points of interest and emotions again (after a change)."""
         self._fill_cast()
-        self.show_rules()
-
-    def show_rules(self) -> None:
-        self.rules.clear()
         try:
-            from studio.director.rules import default_table
+            self.samples, self.problem = (
+                sample_director(self.session.project, self.session.schedule),
+                "",
+            )
+        except Exception as e:  # a panel shows what it can; the reason is in the tooltips
+            self.samples, self.problem = None, str(e)
+        self.plot.show_samples(self.samples)
+        self.plot.setToolTip(
+            f"Cannot sample the director's view: {self.problem}" if self.problem else ""
+        )
+        self.plot.set_playhead(self.session.playhead_s)
+        self.show_now()
 
-            table = default_table()
-        except Exception as e:
-            QTreeWidgetItem(self.rules, ["unavailable", str(e)])
-            return
-        for key, value in table.items():
-            if key not in ("format", "version", "description"):
-                _fill(self.rules, key, value)
+    def _on_playhead(self, t_s: float) -> None:
+        self.plot.set_playhead(t_s)
         self.show_now()
 
     def _fill_cast(self) -> None:
@@ -116,6 +151,80 @@ class DirectorPanel(QWidget):
             self.feel_who.addItems(ids)
         self.feel_button.setEnabled(bool(ids))
 
+    def show_points(self) -> None:
+        """The points of interest at the playhead, highest priority first."""
+        from studio.director.emotion import EMOTIONS
+        from studio.director.poi import sample_points
+
+        self.points.clear()
+        project, schedule, samples = self.session.project, self.session.schedule, self.samples
+        self.points.setToolTip(
+            f"Cannot list the points of interest: {self.problem}"
+            if self.problem
+            else "What competes for the camera at the playhead (highest first)"
+        )
+        if samples is None or not project.characters:
+            return
+        t = np.array([self.session.playhead_s])
+        sampled = sample_points(project, schedule, samples.timeline, samples.rules, t)
+        order = np.argsort(-sampled.priority[:, 0], kind="stable")
+        for i in order:
+            poi = sampled.pois[int(i)]
+            feel = sampled.intensity[int(i), :, 0]
+            top = int(np.argmax(feel))
+            what = f"{EMOTIONS[top].value} {feel[top]:.2f}" if feel[top] > 0 else "neutral"
+            QTreeWidgetItem(
+                self.points,
+                [f"{poi.kind.value} {poi.id}", f"{sampled.priority[int(i), 0]:.2f}", what],
+            )
+
+    def clips_at(self, kind: TrackKind) -> list[Clip]:
+        """The track's clips playing at the playhead."""
+        schedule, t = self.session.schedule, self.session.playhead_s
+        playing = []
+        for clip in self.session.project.track(kind.value).clips:
+            r = schedule.clip_ranges.get(clip.id)
+            if r is not None and r.start_s <= t < r.end_s:
+                playing.append(clip)
+        return playing
+
+    def clip_at(self, kind: TrackKind) -> Clip | None:
+        playing = self.clips_at(kind)
+        return playing[0] if playing else None
+
+    def now_text(self) -> str:
+        """The camera, light and music at the playhead, and why (the rule each clip keeps)."""
+        shot, music = self.clip_at(TrackKind.CAMERA), self.clip_at(TrackKind.MUSIC)
+        lines = ["camera: none", "light: none", "music: none"]
+        if shot is not None and isinstance(shot.content, CameraShotContent):
+            c = shot.content
+            pinned = " (pinned)" if c.pinned else ""
+            lines[0] = f"camera: {c.name}{pinned}" + (f" — {c.rule}" if c.rule else "")
+        lights = {
+            clip.content.role: clip.content
+            for clip in self.clips_at(TrackKind.LIGHT)
+            if isinstance(clip.content, LightContent)
+        }
+        if lights:
+            parts = [
+                f"{role.value} {' '.join(f'{x:.2f}' for x in light.color)} × {light.intensity:.2f}"
+                for role in LightRole
+                if (light := lights.get(role)) is not None
+            ]
+            lines[1] = "light: " + ", ".join(parts)
+        if music is not None and isinstance(music.content, MusicContent):
+            m = music.content
+            lines[2] = f"music: {m.piece} — {m.valence.value} mood, {m.tempo_bpm:g} bpm"
+        return "\n".join(lines)
+
+    def show_now(self) -> None:
+        self.now.setText(self.now_text())
+        self.show_points()
+        shot = self.clip_at(TrackKind.CAMERA)
+        self.pin_button.setEnabled(shot is not None and not getattr(shot.content, "pinned", True))
+        self._enable_keys()
+
+    # -- edits -------------------------------------------------------------------------------
     def key_emotion(self) -> bool:
         """Key the chosen emotion for the chosen character at the playhead: one undo step."""
         who = self.feel_who.currentText()
@@ -129,59 +238,35 @@ class DirectorPanel(QWidget):
         )
         return self.session.push(SetKey(f"{who}/expression", key))
 
-    def show_points(self) -> None:
-        """The points of interest at the playhead, highest priority first."""
-        import numpy as np
+    def emotion_key_at_playhead(self) -> int | None:
+        """The index on the chosen character's expression track of its key of the chosen
+        emotion at the playhead (within half a frame), or None."""
+        who, project = self.feel_who.currentText(), self.session.project
+        track_id = f"{who}/expression"
+        if not who or track_id not in {t.id for t in project.tracks}:
+            return None
+        emotion = Emotion(self.feel_what.currentText())
+        near = max(TIME_TOLERANCE_S, 0.5 / max(project.settings.frame_rate, 1.0))
+        best: tuple[float, int] | None = None
+        for i, key in enumerate(project.track(track_id).keys):
+            time = self.session.schedule.key_times.get((track_id, i))
+            if isinstance(key, EmotionKey) and key.emotion is emotion and time is not None:
+                off = abs(time - self.session.playhead_s)
+                if off <= near and (best is None or off < best[0]):
+                    best = (off, i)
+        return best[1] if best is not None else None
 
-        from studio.director.emotion import EMOTIONS, EmotionTimeline, project_emotion_keys
-        from studio.director.poi import sample_points
-        from studio.director.rules import rules_for
+    def remove_emotion_key(self) -> bool:
+        """Remove the chosen character's key of the chosen emotion at the playhead."""
+        index = self.emotion_key_at_playhead()
+        if index is None:
+            who, what = self.feel_who.currentText(), self.feel_what.currentText()
+            self.session.refused.emit(f"{who or 'Nobody'} has no {what} key at the playhead")
+            return False
+        return self.session.push(RemoveKey(f"{self.feel_who.currentText()}/expression", index))
 
-        self.points.clear()
-        project, schedule = self.session.project, self.session.schedule
-        if not project.characters:
-            return
-        try:
-            keys = project_emotion_keys(project, schedule)
-            timeline = EmotionTimeline(project, schedule, keys)
-            t = np.array([self.session.playhead_s])
-            sampled = sample_points(project, schedule, timeline, rules_for(project), t)
-        except Exception as e:  # a panel shows what it can; the reason is in the tooltip
-            self.points.setToolTip(f"Cannot list the points of interest: {e}")
-            return
-        order = np.argsort(-sampled.priority[:, 0], kind="stable")
-        for i in order:
-            poi = sampled.pois[int(i)]
-            feel = sampled.intensity[int(i), :, 0]
-            top = int(np.argmax(feel))
-            what = f"{EMOTIONS[top].value} {feel[top]:.2f}" if feel[top] > 0 else "neutral"
-            QTreeWidgetItem(
-                self.points,
-                [f"{poi.kind.value} {poi.id}", f"{sampled.priority[int(i), 0]:.2f}", what],
-            )
-
-    def clip_at(self, kind: TrackKind) -> Clip | None:
-        schedule, t = self.session.schedule, self.session.playhead_s
-        for clip in self.session.project.track(kind.value).clips:
-            r = schedule.clip_ranges.get(clip.id)
-            if r is not None and r.start_s <= t < r.end_s:
-                return clip
-        return None
-
-    def show_now(self) -> None:
-        lines = []
-        for kind in (TrackKind.CAMERA, TrackKind.LIGHT, TrackKind.MUSIC):
-            clip = self.clip_at(kind)
-            if clip is None:
-                lines.append(f"{kind.value}: none")
-                continue
-            why = getattr(clip.content, "rule", "")
-            pinned = " (pinned)" if getattr(clip.content, "pinned", False) else ""
-            lines.append(f"{kind.value}: {clip.name}{pinned}" + (f" — {why}" if why else ""))
-        self.now.setText("\n".join(lines))
-        self.show_points()
-        shot = self.clip_at(TrackKind.CAMERA)
-        self.pin_button.setEnabled(shot is not None and not getattr(shot.content, "pinned", True))
+    def _enable_keys(self) -> None:
+        self.unfeel_button.setEnabled(self.emotion_key_at_playhead() is not None)
 
     def direct(self) -> bool:
         from studio.director.director import direct

@@ -155,3 +155,17 @@ def test_the_papers_hello_world_gets_a_close_bright_yellow_happy_scene() -> None
     assert isinstance(key, LightContent) and key.intensity > 0.9 and key.color[2] < 0.5
     music = result.music[0].content
     assert isinstance(music, MusicContent) and music.valence is Valence.POSITIVE
+
+
+@pytest.mark.parametrize(
+    ("override", "words"),
+    [
+        ({"timing": {"sample_hz": 0}}, "timing.sample_hz must be above 0"),
+        ({"music": {"negative": {"tempo_bpm": 66, "modes": "minor"}}}, "modes must be a list"),
+        ({"music": {"negative": {"tempo_bpm": 66, "modes": [3]}}}, "modes must be a list"),
+    ],
+)
+def test_rules_the_director_cannot_use_are_refused(override: dict[str, object], words: str) -> None:
+    p = cast("john")
+    with pytest.raises(DirectorRulesError, match=words):
+        plan(p, resolve(p), override)

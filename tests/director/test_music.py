@@ -111,3 +111,24 @@ def test_a_broken_music_list_names_the_file(tmp_path: Path) -> None:
     (tmp_path / "music.json").write_text("{oops")
     with pytest.raises(InputError, match="not JSON"):
         MusicLibrary().add_folder(tmp_path)
+
+
+def test_the_rules_tempo_picks_among_the_pieces_of_a_mood(tmp_path: Path) -> None:
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    entries = [
+        {"file": f"sad{bpm}.wav", "valence": "negative", "tempo_bpm": bpm, "mode": "minor"}
+        for bpm in (50, 66, 90)
+    ]
+    (folder / "music.json").write_text(json.dumps({"pieces": entries}))
+    library = MusicLibrary()
+    library.add_folder(folder)
+    assert library.choose(Valence.NEGATIVE, 7, ["minor"], 88.0).name == "sad90"  # type: ignore[union-attr]
+    assert library.choose(Valence.NEGATIVE, 7, ["minor"], 52.0).name == "sad50"  # type: ignore[union-attr]
+    assert library.choose(Valence.NEGATIVE, 7, ["minor"], 200.0).name == "sad90"  # type: ignore[union-attr]
+    p = cast("john")
+    feel(p, "john", Expression.SADNESS, [(0.0, 0.9), (20.0, 0.9)])
+    faster = {"music": {"negative": {"tempo_bpm": 90}}}
+    for rules, piece in ((None, "sad66"), (faster, "sad90")):  # the default rule: 66 bpm
+        cues = plan(p, resolve(p), rules, library=library).music
+        assert [getattr(c.content, "piece", None) for c in cues] == [piece]
