@@ -2,18 +2,17 @@
 and the playhead, and the one place edits enter the project (`push`).
 
 Widgets take the session in `__init__`, listen to `changed(Change)` and never mutate the
-project: they build a studio.edit Command and push it. Long work (import, export) runs in a
-`BackgroundJob` off the GUI thread.
+project: they build a studio.edit Command and push it. Long work (import, export, speaking long
+lines) runs in a `BackgroundJob` (studio/ui/jobs.py) off the GUI thread.
 """
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
+from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from studio.edit import Change, Command
@@ -21,6 +20,10 @@ from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.motion import Motion
 from studio.model.project import Project
 from studio.model.schedule import Schedule, resolve
+from studio.ui.speech_timer import SpeechTimer
+
+if TYPE_CHECKING:  # for the annotation; `schedule` imports it where it speaks the project
+    from studio.speech.project_speech import ProjectSpeech
 
 EDIT_ERRORS = (ValueError, KeyError, TypeError)
 """What a command's do() raises when the edit is refused (it then changed nothing)."""
@@ -68,6 +71,9 @@ class Session(QObject):
         self._project, self._path = project, path
         self._library = library if library is not None else builtin_library()
         self._schedule: Schedule | None = None
+        self._speech: ProjectSpeech | None = None
+        self.speech_timer = SpeechTimer(self)
+        self.speech_timer.spoken.connect(self._on_spoken)
         self._selection: frozenset[str] = frozenset()
         self._playhead_s = 0.0
         self.last_error = ""
@@ -93,22 +99,35 @@ class Session(QObject):
     def schedule(self) -> Schedule:
         """The project's resolved times, recomputed after each change, with the speech timed as
         synthesised (through the speech cache, so unchanged lines cost a lookup), as `studio
-        info` times it."""
+        info` times it. Long new lines are estimated until `speech_timer` has spoken them in
+        the background; `changed` tells when."""
         if self._schedule is None:
-            timings = None
+            timings, self._speech = None, None
             try:
-                from studio.speech.project_speech import speak_project, timings_of
+                from studio.speech.project_speech import timings_of
 
-                timings = timings_of(self._project, speak_project(self._project))
+                self._speech = self.speech_timer.speak(self._project)
+                timings = timings_of(self._project, self._speech)
             except Exception:  # no voice, no engine: the schedule estimates the speech instead
-                timings = None
+                timings, self._speech = None, None
             self._schedule = resolve(self._project, timings)
         return self._schedule
+
+    def _on_spoken(self, clip_ids: frozenset[str]) -> None:
+        """Long lines were synthesised in the background: time them as spoken."""
+        self.notify(Change(ids=clip_ids))
+
+    @property
+    def speech(self) -> ProjectSpeech | None:
+        """The project's speech as synthesised for `schedule` (each clip's samples and sample
+        rate), or None where it could not be synthesised; recomputed with the schedule."""
+        _ = self.schedule
+        return self._speech
 
     def replace(self, project: Project, path: Path | None, library: MotionLibrary) -> None:
         """Show another project: the history is cleared, the selection emptied."""
         self._project, self._path, self._library = project, path, library
-        self._schedule = None
+        self._schedule, self._speech = None, None
         self._selection = frozenset()
         self.stack.clear()
         self.reset.emit()
@@ -131,7 +150,7 @@ class Session(QObject):
         return True
 
     def notify(self, change: Change) -> None:
-        self._schedule = None
+        self._schedule, self._speech = None, None
         gone = {i for i in self._selection if not self._exists(i)}
         if gone:
             self._selection = self._selection - gone
@@ -165,67 +184,3 @@ class Session(QObject):
         if t != self._playhead_s:
             self._playhead_s = t
             self.playhead_changed.emit(t)
-
-
-# -- long work off the GUI thread ------------------------------------------------------------
-
-
-class _JobSignals(QObject):
-    finished = Signal(object)
-    failed = Signal(object)
-
-
-class _Runnable(QRunnable):
-    def __init__(self, job: BackgroundJob) -> None:
-        super().__init__()
-        self.job = job
-
-    def run(self) -> None:
-        try:
-            value = self.job.work()
-        except Exception as e:  # reported to the GUI thread, which shows it
-            self.job.signals.failed.emit(e)
-        else:
-            self.job.signals.finished.emit(value)
-
-
-class BackgroundJob(QObject):
-    """`work()` in a pool thread; `done(value)` or `error(exception)` back on the GUI thread,
-    unless `cancel()` was called first (then the result is dropped and `cancelled` emitted)."""
-
-    done = Signal(object)
-    error = Signal(object)
-    cancelled = Signal()
-
-    def __init__(self, title: str, work: Callable[[], Any], parent: QObject | None = None) -> None:
-        super().__init__(parent)
-        self.title, self.work = title, work
-        self.signals = _JobSignals(self)
-        self._cancel = threading.Event()
-        self.running = False
-        self.signals.finished.connect(self._on_finished)
-        self.signals.failed.connect(self._on_failed)
-
-    def start(self, pool: QThreadPool | None = None) -> None:
-        self.running = True
-        (pool or QThreadPool.globalInstance()).start(_Runnable(self))
-
-    @property
-    def is_cancelled(self) -> bool:
-        return self._cancel.is_set()
-
-    def cancel(self) -> None:
-        if self.running and not self._cancel.is_set():
-            self._cancel.set()
-            self.running = False
-            self.cancelled.emit()
-
-    def _on_finished(self, value: object) -> None:
-        if not self._cancel.is_set():
-            self.running = False
-            self.done.emit(value)
-
-    def _on_failed(self, error: object) -> None:
-        if not self._cancel.is_set():
-            self.running = False
-            self.error.emit(error)

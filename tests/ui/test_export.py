@@ -11,7 +11,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings, QThreadPool
+from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QDialogButtonBox
 from pytestqt.qtbot import QtBot
 
@@ -19,6 +19,7 @@ from studio.formats.exports import ExportRequest
 from studio.model.project import Project
 from studio.ui.export_dialog import ExportDialog
 from studio.ui.main_window import MainWindow
+from tests.ui.pool import pool_held
 
 pytestmark = pytest.mark.gui
 
@@ -42,12 +43,6 @@ class ExportingWindow(MainWindow):
     def _ask_export(self, only: str | None = None) -> ExportRequest | None:
         self.asked_for.append(only)
         return self.answer
-
-
-@pytest.fixture(autouse=True)
-def temporary_settings(tmp_path: Path) -> None:
-    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "qs"))
 
 
 @pytest.fixture
@@ -104,10 +99,10 @@ def test_a_missing_folder_is_reported_and_the_project_stays(
 
 def test_cancel_writes_nothing(window: ExportingWindow, tmp_path: Path) -> None:
     target = tmp_path / "cancelled.wrl"
-    job = window.export_to(ExportRequest(vrml=target))
-    assert job is not None
-    window.cancel_job()
-    QThreadPool.globalInstance().waitForDone(60_000)
+    with pool_held():  # cancelled before it starts: it must then write nothing
+        job = window.export_to(ExportRequest(vrml=target))
+        assert job is not None
+        window.cancel_job()
     assert not target.exists()
     assert window.errors == []
 

@@ -10,7 +10,8 @@ from studio.edit import Change, Command, InsertClip, SetTitle
 from studio.formats.eml_write import to_bytes
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project, character_tracks
-from studio.ui.session import BackgroundJob, Session
+from studio.ui.jobs import BackgroundJob
+from studio.ui.session import Session
 
 pytestmark = pytest.mark.gui
 
