@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -11,10 +12,27 @@ import pytest
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 # Speech and music caches go to a folder of the test run, never the user's ~/.cache.
 os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="vh-studio-test-cache-")
+# Settings too, for the studios that tests start in subprocesses (in-process ones: below).
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="vh-studio-test-config-")
 
 REPO = Path(__file__).resolve().parents[1]
 EXAMPLES = REPO / "projects_example"
 REFERENCE = REPO.parent / "shared" / "reference"
+
+
+@pytest.fixture(autouse=True)
+def temporary_settings(tmp_path: Path) -> Iterator[None]:
+    """The studio's preferences, layout and recent files (QSettings, native and INI formats)
+    go to the test's folder, never the user's ~/.config; afterwards to an empty one, so that no
+    later test sees what this one stored."""
+    from PySide6.QtCore import QSettings
+
+    forms = (QSettings.Format.NativeFormat, QSettings.Format.IniFormat)
+    for form in forms:
+        QSettings.setPath(form, QSettings.Scope.UserScope, str(tmp_path / "settings"))
+    yield
+    for form in forms:
+        QSettings.setPath(form, QSettings.Scope.UserScope, str(tmp_path / "settings-after"))
 
 
 @pytest.fixture

@@ -21,8 +21,9 @@ from studio.formats.exports import ExportReport, ExportRequest
 from studio.model.project import Project
 
 if TYPE_CHECKING:
+    from studio.ui.jobs import BackgroundJob
     from studio.ui.main_window import MainWindow
-    from studio.ui.session import BackgroundJob, Session
+from studio.ui.session import Session
 
 APP_NAME = "Studio"
 ORGANISATION = "vh-studio"
@@ -193,7 +194,7 @@ class FileActions(QMainWindow):
     def import_file(self, source: Path) -> BackgroundJob | None:
         """Read a motion file in the background; its animations are placed when it is done."""
         from studio.formats.motion_import import import_motion_file
-        from studio.ui.session import BackgroundJob
+        from studio.ui.jobs import BackgroundJob
 
         if self.session.path is None:
             self._show_error(
@@ -271,7 +272,7 @@ class FileActions(QMainWindow):
         """Save the project if it has changes, then write the formats `request` asks for in the
         background; warnings are shown when it is done, and Cancel writes nothing."""
         from studio.formats.exports import export_project
-        from studio.ui.session import BackgroundJob
+        from studio.ui.jobs import BackgroundJob
 
         if self.job is not None and self.job.running:
             self.say("Wait for the work in progress, or cancel it")
@@ -337,10 +338,14 @@ def start_window(path: Path | None) -> MainWindow:
     """Show the main window on `path`, else the example, else an empty project.
 
     A file that cannot be read is reported in a dialog, and the window stays on an empty
-    project: the user sees what is wrong, never a traceback.
+    project: the user sees what is wrong, never a traceback. The stored theme is shown before
+    the window is built, as some of its parts take their colours when they are made.
     """
     from studio.ui.main_window import MainWindow
+    from studio.ui.preferences import Preferences
+    from studio.ui.theme import apply_theme
 
+    apply_theme(Preferences.load(settings()).theme)
     window = MainWindow(Project())
     window.show()
     target = path if path is not None else example_path()

@@ -15,20 +15,16 @@ from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget,
-    QFileDialog,
     QLabel,
     QMainWindow,
-    QMessageBox,
     QProgressBar,
     QPushButton,
     QUndoView,
     QWidget,
 )
 
-from studio import __version__
 from studio.edit import Change
 from studio.engine.library import MotionLibrary
-from studio.formats.exports import ExportRequest
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.model.summary import summarize
@@ -38,18 +34,18 @@ from studio.ui.composer_box import ComposerBox
 from studio.ui.director_panel import DirectorPanel
 from studio.ui.export_dialog import FORMATS
 from studio.ui.face_sliders import FaceSliders
+from studio.ui.jobs import BackgroundJob
 from studio.ui.library_dock import LibraryPanel
 from studio.ui.playback import Playback
+from studio.ui.preferences import Preferences
 from studio.ui.preview_dock import PreviewPanel
 from studio.ui.project_tree import ProjectTree, plural
 from studio.ui.registration_table import RegistrationPanel
-from studio.ui.session import BackgroundJob, Session
+from studio.ui.session import Session
 from studio.ui.shortcuts import install_transport_keys
+from studio.ui.window_dialogs import WindowDialogs
 
-EML_FILTER = "EML projects (*.eml)"
-MOTION_FILTER = "Motion files (*.bvh *.wrl *.wrl.gz *.x3d)"
 STATUS_MESSAGE_MS = 4000
-AUTOSAVE_MS = 60_000
 
 
 def window_title(project: Project) -> str:
@@ -65,7 +61,7 @@ def status_text(project: Project, schedule: Schedule) -> str:
     )
 
 
-class MainWindow(FileActions, QMainWindow):
+class MainWindow(WindowDialogs, FileActions, QMainWindow):
     """The studio window on one session (a project and the file it came from, if any)."""
 
     def __init__(
@@ -91,10 +87,8 @@ class MainWindow(FileActions, QMainWindow):
         self._make_menus()
         install_transport_keys(self, self.transport)
         self._connect()
-        self.autosave_timer = QTimer(self)
-        self.autosave_timer.setInterval(AUTOSAVE_MS)
+        self.autosave_timer = QTimer(self)  # its interval is a preference (_restore_layout)
         self.autosave_timer.timeout.connect(self.autosave)
-        self.autosave_timer.start()
         self._restore_layout()
         self._refresh()
 
@@ -197,6 +191,21 @@ class MainWindow(FileActions, QMainWindow):
         self.timeline.message.connect(self.say)
         self.timeline.selectionChanged.connect(s.select)
         self.timeline.filesDropped.connect(lambda paths: [self.import_file(p) for p in paths])
+        s.speech_timer.started.connect(self._on_speech_job)
+        if s.speech_timer.job is not None and s.speech_timer.busy:  # began as docks were built
+            self._on_speech_job(s.speech_timer.job)
+
+    def _on_speech_job(self, job: BackgroundJob) -> None:
+        """Long lines are being synthesised: show it, and let Cancel stop it."""
+        if self.job is not None and self.job.running:
+            return  # the other work keeps the bar; the speech is estimated meanwhile
+        self.job = job
+        job.done.connect(self._job_over)
+        job.done.connect(lambda _n: self.say("Speech synthesised; timed as spoken"))
+        job.error.connect(self._job_over)
+        job.error.connect(lambda e: self.say(f"Speech synthesis failed: {e}"))
+        job.cancelled.connect(self._job_over)
+        self._show_progress(job.title)
 
     # -- actions and menus ---------------------------------------------------------------
     def _action(self, text: str, shortcut: str | QKeySequence.StandardKey, tip: str) -> QAction:
@@ -227,7 +236,7 @@ class MainWindow(FileActions, QMainWindow):
             "&Delete Clips", "", "Remove the selected clips (Delete in the timeline)"
         )
         self.fit_action = a("Zoom to &Fit", "Ctrl+0", "Show the whole project in the timeline")
-        self.prefs_action = a("&Preferences…", "", "Ruler units and autosave")
+        self.prefs_action = a("&Preferences…", "", "Ruler units, autosave and the theme")
         self.keys_action = a("&Keys and Mouse", "F1", "What each key and mouse gesture does")
         self.about_action = a("&About Studio", "", "What this program is")
         self.play_action = a("&Play", "", "Play or pause from the playhead, with sound (Space)")
@@ -316,9 +325,11 @@ class MainWindow(FileActions, QMainWindow):
         self.tree.show_project(self.project, self.session.schedule)
         if change.head:
             self.setWindowTitle(window_title(self.project))
+            self.show_ruler()  # the frame rate may have changed
         self._refresh_status()
 
     def _on_reset(self) -> None:
+        self.show_ruler()
         self.timeline.rebuild()
         self.timeline.zoom_to_fit()
         self.timeline.select([])
@@ -351,9 +362,7 @@ class MainWindow(FileActions, QMainWindow):
             self.restoreGeometry(geometry)
         if state is not None:
             self.restoreState(state)
-        self.timeline.time_axis.frame_rate = (
-            self.project.settings.frame_rate if stored.value("ruler/frames", False, bool) else None
-        )
+        self.apply_preferences(Preferences.load(stored))
 
     def save_layout(self) -> None:
         stored = settings()
@@ -370,117 +379,3 @@ class MainWindow(FileActions, QMainWindow):
             event.accept()
         else:
             event.ignore()
-
-    # -- dialogs (overridden in tests) ---------------------------------------------------
-    def _start_folder(self) -> str:
-        return str(self.path.parent) if self.path else str(Path.cwd())
-
-    def _ask_open_path(self) -> Path | None:
-        name, _ = QFileDialog.getOpenFileName(
-            self, "Open project", self._start_folder(), EML_FILTER
-        )
-        return Path(name) if name else None
-
-    def _ask_import_path(self) -> Path | None:
-        name, _ = QFileDialog.getOpenFileName(
-            self, "Import animation", self._start_folder(), MOTION_FILTER
-        )
-        return Path(name) if name else None
-
-    def _ask_export(self, only: str | None = None) -> ExportRequest | None:
-        from studio.ui.export_dialog import ExportDialog
-
-        base = self.path if self.path else Path(self._start_folder()) / "untitled.wrl"
-        dialog = ExportDialog(self.project, base, settings(), only, self)
-        if dialog.exec() != ExportDialog.DialogCode.Accepted:
-            return None
-        return dialog.request()
-
-    def _show_warnings(self, title: str, lines: list[str]) -> None:
-        box = QMessageBox(QMessageBox.Icon.Warning, title, "\n".join(lines[:20]), parent=self)
-        if len(lines) > 20:
-            box.setDetailedText("\n".join(lines))
-        box.open()  # not modal: the studio goes on while the user reads
-
-    def _ask_save_path(self) -> Path | None:
-        start = str(self.path) if self.path else self._start_folder()
-        name, _ = QFileDialog.getSaveFileName(self, "Save project as", start, EML_FILTER)
-        if not name:
-            return None
-        path = Path(name)
-        return path if path.suffix else path.with_suffix(".eml")
-
-    def _ask_unsaved(self) -> QMessageBox.StandardButton:
-        buttons = (
-            QMessageBox.StandardButton.Save
-            | QMessageBox.StandardButton.Discard
-            | QMessageBox.StandardButton.Cancel
-        )
-        return QMessageBox.question(
-            self,
-            "Unsaved changes",
-            f"Save the changes to {self.project.title}?",
-            buttons,
-            QMessageBox.StandardButton.Save,
-        )
-
-    def _ask_recover(self, path: Path, autosave: Path) -> bool:
-        answer = QMessageBox.question(
-            self,
-            "Recover unsaved work?",
-            f"{autosave.name} is newer than {path.name}: the studio may have stopped before"
-            " saving. Open the recovered work instead? (It is not saved until you save it.)",
-        )
-        return answer == QMessageBox.StandardButton.Yes
-
-    def _show_error(self, title: str, text: str) -> None:
-        QMessageBox.critical(self, title, text)
-
-    def _show_about(self) -> None:
-        QMessageBox.about(
-            self,
-            f"About {APP_NAME}",
-            f"{APP_NAME} {__version__}\n\nAn authoring studio for virtual-human animation:"
-            " EML projects with speech, gesture, expression, camera, lights and music.",
-        )
-
-    def keys_help_html(self) -> str:
-        from html import escape
-
-        from studio.ui.shortcuts import HELP
-
-        rows = "".join(
-            f"<tr><td><b>{escape(k)}</b></td><td>{escape(v)}</td></tr>" for k, v in HELP
-        )
-        return f"<table cellspacing=4>{rows}</table>"
-
-    def _show_keys(self) -> None:
-        box = QMessageBox(QMessageBox.Icon.NoIcon, "Keys and mouse", "", parent=self)
-        box.setTextFormat(Qt.TextFormat.RichText)
-        box.setText(self.keys_help_html())
-        box.open()
-
-    def _show_preferences(self) -> None:
-        stored = settings()
-        frames = not stored.value("ruler/frames", False, bool)
-        answer = QMessageBox.question(
-            self,
-            "Preferences",
-            f"Show the timeline ruler in {'frames' if frames else 'seconds'}?",
-        )
-        if answer == QMessageBox.StandardButton.Yes:
-            stored.setValue("ruler/frames", frames)
-            self.timeline.time_axis.frame_rate = (
-                self.project.settings.frame_rate if frames else None
-            )
-            self.timeline.time_axis.picture = None
-            self.timeline.time_axis.update()
-
-    def _may_discard_changes(self) -> bool:
-        """True when nothing unsaved would be lost, after asking the user if needed."""
-        if not self.isWindowModified():
-            return True
-        answer = self._ask_unsaved()
-        if answer == QMessageBox.StandardButton.Save:
-            return self.save()
-        return answer == QMessageBox.StandardButton.Discard

@@ -4,11 +4,9 @@ the director, the composer, autosave and recovery."""
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QDockWidget, QMessageBox
 from pytestqt.qtbot import QtBot
 
@@ -34,15 +32,6 @@ DOCKS = (
     "preview",
     "history",
 )
-
-
-@pytest.fixture(autouse=True)
-def temporary_settings(tmp_path: Path) -> Iterator[None]:
-    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
-    QSettings.setPath(
-        QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "settings")
-    )
-    yield
 
 
 class QuietWindow(MainWindow):

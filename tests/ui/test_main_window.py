@@ -10,7 +10,7 @@ import re
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings, QTimer
+from PySide6.QtCore import QTimer
 from PySide6.QtGui import QUndoCommand
 from PySide6.QtWidgets import QApplication, QLabel, QMessageBox, QTreeWidgetItem
 from pytestqt.qtbot import QtBot
@@ -48,13 +48,6 @@ class RecordingWindow(MainWindow):
 
     def _ask_unsaved(self) -> QMessageBox.StandardButton:
         return self.unsaved_answer
-
-
-@pytest.fixture(autouse=True)
-def temporary_settings(tmp_path: Path) -> None:
-    """Layouts and recent files go to the test's folder, never the user's settings."""
-    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "qs"))
 
 
 @pytest.fixture
