@@ -19,6 +19,7 @@ import numpy as np
 
 from studio.core.ids import next_id
 from studio.core.time import TimeExpr
+from studio.director.music import MusicPiece
 from studio.edit import Command, InsertClip, Macro, MoveKey, ResizeClip, SetClipField, SetKey
 from studio.engine.library import MotionLibrary
 from studio.engine.registration import (
@@ -28,7 +29,7 @@ from studio.engine.registration import (
     registration_row,
 )
 from studio.engine.temporal import solve_move
-from studio.model.content import ID_PREFIX, AnimationContent
+from studio.model.content import ID_PREFIX, AnimationContent, MusicContent
 from studio.model.kinds import TrackKind
 from studio.model.project import (
     Clip,
@@ -366,6 +367,32 @@ def drop_command(
     )
     who = character_name(project, lane.character_id)
     return InsertClip(track, clip), f"Added {name} for {who} on {channel.value} at {time_s:.2f} s"
+
+
+MUSIC_FADE_S = 1.0
+"""How long a piece dropped from the library fades in and out."""
+
+
+def drop_music_command(
+    project: Project, schedule: Schedule, lane: Lane | None, piece: MusicPiece, time_s: float
+) -> tuple[InsertClip | None, str]:
+    """Music `piece` dropped on `lane` at `time_s` (project seconds): a clip on the music track
+    as long as the piece, or None and why not."""
+    if lane is None or lane.kind is not TrackKind.MUSIC:
+        where = f", not on {lane.label.strip()}" if lane is not None else ""
+        return None, f"{piece.name} is music: drop it on the music lane{where}"
+    start = TimeExpr.at(round(schedule.to_document_time(max(0.0, time_s)), 6))
+    content = MusicContent(piece.name, piece.valence, piece.tempo_bpm, MUSIC_FADE_S)
+    length = piece.duration_s if piece.duration_s else DEFAULT_MUSIC_S
+    clip = Clip(project.new_clip_id(TrackKind.MUSIC), start, content, length)
+    return (
+        InsertClip(track_id(TrackKind.MUSIC, None, None), clip),
+        f"Added the music {piece.name} at {time_s:.2f} s (Direct chooses the music again)",
+    )
+
+
+DEFAULT_MUSIC_S = 30.0
+"""The length of a dropped piece whose length the library does not know."""
 
 
 def paste_command(

@@ -30,15 +30,17 @@ from studio.timeline.canvas import EditTarget, TimelineCanvas
 from studio.timeline.items import LaneItem
 from studio.timeline.lanes import (
     drop_command,
+    drop_music_command,
     key_drag_command,
     move_command,
     paste_command,
     trim_command,
 )
 
-__all__ = ["ANIMATION_MIME", "EditTarget", "TimelineView"]
+__all__ = ["ANIMATION_MIME", "MUSIC_MIME", "EditTarget", "TimelineView"]
 
 ANIMATION_MIME = "application/x-studio-animation"
+MUSIC_MIME = "application/x-studio-music"
 MOTION_SUFFIXES = (".bvh", ".wrl", ".x3d", ".gz")
 SNAP_PX = 6.0
 
@@ -302,13 +304,34 @@ class TimelineView(TimelineCanvas):
             session.project, session.schedule, session.library, target, name, time_s
         )
 
+    def drop_music(self, name: str, lane: int, time_s: float) -> str | None:
+        """Put the music library's piece `name` on the music lane at `time_s`; the new clip's
+        id, or None (refused, with the reason in `message`)."""
+        from studio.director.music import MusicLibrary
+
+        target = self.lanes[lane] if 0 <= lane < len(self.lanes) else None
+        try:
+            piece = MusicLibrary.builtin().piece(name)
+        except (KeyError, OSError, ValueError) as e:
+            self.message.emit(f"There is no music '{name}' in the library ({e})")
+            return None
+        s = self.session
+        command, why = drop_music_command(s.project, s.schedule, target, piece, time_s)
+        if command is None:
+            self.message.emit(why)
+            return None
+        if not s.push(command):  # the session says why
+            return None
+        self.message.emit(why)
+        return command.clip.id
+
     def _drop_place(self, pos: QPointF) -> tuple[int, float]:
         point = self.view_box.mapSceneToView(self.mapToScene(pos.toPoint()))
         return math.floor(point.y()), float(point.x())
 
     @staticmethod
     def _accepts(mime: QMimeData) -> bool:
-        if mime.hasFormat(ANIMATION_MIME):
+        if mime.hasFormat(ANIMATION_MIME) or mime.hasFormat(MUSIC_MIME):
             return True
         return any(u.toLocalFile().lower().endswith(MOTION_SUFFIXES) for u in mime.urls())
 
@@ -330,6 +353,9 @@ class TimelineView(TimelineCanvas):
         if mime.hasFormat(ANIMATION_MIME):
             name = bytes(mime.data(ANIMATION_MIME).data()).decode("utf-8")
             ok = self.drop_animation(name, lane, t) is not None
+        elif mime.hasFormat(MUSIC_MIME):
+            name = bytes(mime.data(MUSIC_MIME).data()).decode("utf-8")
+            ok = self.drop_music(name, lane, t) is not None
         else:
             paths = [
                 Path(u.toLocalFile())

@@ -1,4 +1,5 @@
-"""The library dock: the motion library by category (with search), props and hand shapes.
+"""The library dock: the motion library by category (with search), props, hand shapes and the
+music library. Animations drag onto a character's body lanes, music onto the music lane.
 
 Animations drag out as `application/x-studio-animation` (the name, UTF-8) onto the timeline.
 """
@@ -16,13 +17,14 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from studio.director.music import MusicPiece
 from studio.engine.library import MotionLibrary
-from studio.timeline.view import ANIMATION_MIME
+from studio.timeline.view import ANIMATION_MIME, MUSIC_MIME
 from studio.ui.session import Session
 
 KIND_ROLE = int(Qt.ItemDataRole.UserRole)
 NAME_ROLE = KIND_ROLE + 1
-ANIMATIONS, PROPS, HAND_SHAPES = "Animations", "Props", "Hand shapes"
+ANIMATIONS, PROPS, HAND_SHAPES, MUSIC = "Animations", "Props", "Hand shapes", "Music"
 
 
 def _prop_kinds() -> list[str]:
@@ -31,6 +33,15 @@ def _prop_kinds() -> list[str]:
 
         return sorted(catalogue().kinds())
     except Exception:  # a broken catalogue must not keep the studio from starting
+        return []
+
+
+def _music_pieces() -> list[MusicPiece]:
+    try:
+        from studio.director.music import builtin_pieces
+
+        return builtin_pieces()
+    except Exception:
         return []
 
 
@@ -52,12 +63,18 @@ class LibraryTree(QTreeWidget):
         self.setHeaderHidden(True)
         self.setDragEnabled(True)
         self.setDragDropMode(QTreeWidget.DragDropMode.DragOnly)
-        self.setToolTip("Drag an animation onto a character's body lane in the timeline")
+        self.setToolTip(
+            "Drag an animation onto a character's body lane in the timeline,"
+            " or a piece of music onto the music lane"
+        )
 
     def mimeTypes(self) -> list[str]:
-        return [ANIMATION_MIME]
+        return [ANIMATION_MIME, MUSIC_MIME]
 
     def mimeData(self, items: Sequence[QTreeWidgetItem]) -> QMimeData:
+        music = [str(i.data(0, NAME_ROLE)) for i in items if i.data(0, KIND_ROLE) == "music"]
+        if music:
+            return music_mime(music)
         return animation_mime(
             [str(i.data(0, NAME_ROLE)) for i in items if i.data(0, KIND_ROLE) == "animation"]
         )
@@ -71,13 +88,21 @@ def animation_mime(names: Sequence[str]) -> QMimeData:
     return mime
 
 
+def music_mime(names: Sequence[str]) -> QMimeData:
+    mime = QMimeData()
+    if names:
+        mime.setData(MUSIC_MIME, names[0].encode("utf-8"))
+        mime.setText(names[0])
+    return mime
+
+
 class LibraryPanel(QWidget):
     def __init__(self, session: Session, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
         self.search = QLineEdit(self)
         self.search.setObjectName("librarySearch")
-        self.search.setPlaceholderText("Search animations, props, hand shapes")
+        self.search.setPlaceholderText("Search animations, props, hand shapes, music")
         self.search.setToolTip("Show only the entries whose name contains this text")
         self.search.setClearButtonEnabled(True)
         self.tree = LibraryTree(self)
@@ -106,6 +131,17 @@ class LibraryPanel(QWidget):
         props = self._group(PROPS)
         for kind in _prop_kinds():
             QTreeWidgetItem(props, [kind]).setToolTip(0, f"The prop '{kind}' of the catalogue")
+        music = self._group(MUSIC)
+        for piece in _music_pieces():
+            leaf = QTreeWidgetItem(music, [piece.name])
+            leaf.setData(0, KIND_ROLE, "music")
+            leaf.setData(0, NAME_ROLE, piece.name)
+            length = f", {piece.duration_s:.1f} s" if piece.duration_s else ""
+            leaf.setToolTip(
+                0,
+                f"{piece.name}: {piece.valence.value} mood, {piece.tempo_bpm:g} bpm,"
+                f" {piece.mode or 'any'} mode{length}; drag onto the music lane",
+            )
         shapes = self._group(HAND_SHAPES)
         for number, name in _hand_shapes():
             QTreeWidgetItem(shapes, [f"{number}: {name}"]).setToolTip(0, f"Hand shape {number}")
