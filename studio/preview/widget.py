@@ -234,6 +234,7 @@ class PreviewView(QStackedWidget):
         self.addWidget(self.image)
         self.gl: GLPreview | None = None
         self._renderer: Renderer | None = None
+        self._ratio = 1.0
         self._free = FreeCamera()
         self.mode = "director"
         self.reason = ""
@@ -251,7 +252,10 @@ class PreviewView(QStackedWidget):
 
     def _start_image(self) -> None:
         try:
-            self._renderer = offscreen_renderer(*IMAGE_SIZE)
+            # In device pixels, so the picture is sharp on a High-DPI screen.
+            self._ratio = max(1.0, self.devicePixelRatioF())
+            w, h = (round(n * self._ratio) for n in IMAGE_SIZE)
+            self._renderer = offscreen_renderer(w, h)
         except Exception as e:
             self.reason = str(e)
             self.image.setText(f"No 3D preview: {self.reason}")
@@ -298,5 +302,6 @@ class PreviewView(QStackedWidget):
             self.image.setText(f"Cannot render: {e}")
             return
         h, w = pixels.shape[:2]
-        picture = QImage(pixels.tobytes(), w, h, 3 * w, QImage.Format.Format_RGB888)
-        self.image.setPixmap(QPixmap.fromImage(picture.copy()))
+        picture = QImage(pixels.tobytes(), w, h, 3 * w, QImage.Format.Format_RGB888).copy()
+        picture.setDevicePixelRatio(self._ratio)
+        self.image.setPixmap(QPixmap.fromImage(picture))

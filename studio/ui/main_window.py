@@ -295,9 +295,18 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.collapse_action.setCheckable(True)
         self.collapse_action.setToolTip("Show each character as one row with all its clips")
         self.collapse_action.toggled.connect(self.timeline.set_collapsed)
+        self.waveform_action = view_menu.addAction("Speech &Waveforms")
+        self.waveform_action.setCheckable(True)
+        self.waveform_action.setChecked(self.timeline.show_waveforms)
+        self.waveform_action.setToolTip("Draw each line's synthesised audio behind its words")
+        self.waveform_action.toggled.connect(
+            lambda on: setattr(self.timeline, "show_waveforms", on)
+        )
         view_menu.addSeparator()
         for dock in self.docks.values():
-            view_menu.addAction(dock.toggleViewAction())
+            toggle = dock.toggleViewAction()
+            toggle.setToolTip(f"Show or hide the {dock.windowTitle()} panel")
+            view_menu.addAction(toggle)
         help_menu = bar.addMenu("&Help")
         help_menu.addActions([self.keys_action, self.about_action])
         for menu in (file_menu, edit_menu, view_menu, help_menu):

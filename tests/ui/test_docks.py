@@ -215,3 +215,47 @@ def test_the_director_panel_lists_points_and_keys_what_a_character_feels(
     assert "pride" in top.text(2)
     window.session.stack.undo()
     assert to_bytes(window.project) == before
+
+
+HIDPI_PREVIEW = """
+import json, sys
+from PySide6.QtWidgets import QApplication
+app = QApplication([])
+from studio.formats import eml
+from studio.ui.preview_dock import PreviewPanel
+from studio.ui.session import Session
+result = eml.read(sys.argv[1])
+session = Session(result.project, None, result.library)
+panel = PreviewPanel(session)
+panel.resize(400, 300)
+panel.show()
+panel.refresh()
+app.processEvents()
+pixmap = panel.image.pixmap()
+print(json.dumps({"reason": panel.reason, "size": [pixmap.width(), pixmap.height()],
+                  "ratio": pixmap.devicePixelRatio()}))
+"""
+
+
+def test_the_image_preview_is_sharp_on_a_high_dpi_screen() -> None:
+    import json
+    import subprocess
+    import sys
+
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "QT_SCALE_FACTOR": "2"}
+    walk = Path(__file__).resolve().parents[2] / "projects_example" / "walk_and_wave.eml"
+    run = subprocess.run(
+        [sys.executable, "-c", HIDPI_PREVIEW, str(walk)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=Path(__file__).resolve().parents[2],
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout.strip().splitlines()[-1])
+    if out["reason"]:
+        pytest.skip(f"no off-screen GL here: {out['reason']}")
+    assert out["ratio"] == 2.0  # drawn in device pixels, and says so
+    assert out["size"] == [640, 480]
