@@ -17,6 +17,7 @@ from PySide6.QtCore import QLineF, QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QBrush,
     QColor,
+    QFontMetricsF,
     QImage,
     QPainter,
     QPainterPath,
@@ -265,11 +266,14 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         self, p: QPainter, px: Pixels, s: ClipSpan, y0: float, h: float, pen: QPen
     ) -> None:
         p.setPen(pen)
+        metrics = QFontMetricsF(p.font())
         for text, a, b in s.words:
             wa, wb = px.x(a), px.x(b)
             p.drawLine(QLineF(wa, y0 + h * 0.7, wa, y0 + h))
-            if wb - wa >= 4.0 * len(text):
-                p.drawText(QRectF(wa + 1, y0, wb - wa, h), Qt.AlignmentFlag.AlignVCenter, text)
+            room = wb - wa - 2.0
+            # A word is written only where it fits in its own time, so neighbours never overlap.
+            if room >= 3.0 * len(text) and metrics.horizontalAdvance(text) <= room:
+                p.drawText(QRectF(wa + 1, y0, room, h), Qt.AlignmentFlag.AlignVCenter, text)
 
     def weight_y(self, weight: float) -> float:
         """The y (rows) at which a key of `weight` is drawn: 0 at the block's bottom, 1 at top."""
