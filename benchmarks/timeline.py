@@ -268,7 +268,8 @@ from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QApplication, QMainWindow
 app = QApplication(sys.argv[:1])
 QSettings.setDefaultFormat(QSettings.Format.IniFormat)
-QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, tempfile.mkdtemp())
+for _form in (QSettings.Format.NativeFormat, QSettings.Format.IniFormat):
+    QSettings.setPath(_form, QSettings.Scope.UserScope, tempfile.mkdtemp())
 if {studio}:
     from studio.ui.app import start_window
     w = start_window(None)
