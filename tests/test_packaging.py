@@ -209,3 +209,23 @@ def test_the_bundle_builds_and_runs(tmp_path: Path) -> None:
         [str(studio), "info", str(EXAMPLES / "hello_world.eml")], capture_output=True, text=True
     )
     assert "Hello world!" in info.stdout
+
+
+def test_the_mime_type_names_eml_projects(tmp_path: Path) -> None:
+    """The shared-mime-info package defines the type the desktop entry opens; the database
+    tool (shared-mime-info, in debian-packages.txt) compiles it with *.eml and <eml> roots."""
+    source = PACKAGING / "vh-studio-mime.xml"
+    root = etree.parse(str(source)).getroot()
+    ns = {"m": "http://www.freedesktop.org/standards/shared-mime-info"}
+    (kind,) = root.findall("m:mime-type", ns)
+    assert kind.get("type") == "application/x-eml-project"
+    tool = shutil.which("update-mime-database")
+    assert tool is not None, "update-mime-database (Debian shared-mime-info) is not installed"
+    packages = tmp_path / "mime" / "packages"
+    packages.mkdir(parents=True)
+    shutil.copy(source, packages / source.name)
+    run = subprocess.run([tool, str(tmp_path / "mime")], capture_output=True, text=True)
+    assert run.returncode == 0 and "error" not in run.stderr.lower(), run.stderr
+    globs = (tmp_path / "mime" / "globs2").read_text("utf-8")
+    assert "application/x-eml-project:*.eml" in globs
+    assert "application/x-eml-project" in (tmp_path / "mime" / "XMLnamespaces").read_text()
