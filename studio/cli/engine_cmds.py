@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -15,17 +16,19 @@ from studio.core.ids import slug, unique_id
 from studio.core.time import TimeExpr, format_number
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.edit.base import Command
+from studio.edit.keys import RemoveKey
 from studio.engine import quaternion as quat
-from studio.engine.library import builtin_library
+from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.registration import channel_for, registration_row
+from studio.engine.relations_fix import RelationFix, enforce_relations
 from studio.formats import eml
 from studio.formats.eml_read import LoadResult
 from studio.formats.spoken import evaluator_for, load_spoken
-from studio.model.content import AnimationContent
+from studio.model.content import AnimationContent, SpeechContent
 from studio.model.kinds import TrackKind
-from studio.model.project import Character, Clip, Project, track_id
+from studio.model.project import Character, Clip, Project, VisemeKey, track_id
 from studio.model.schedule import Schedule, resolve
-from studio.speech.project_speech import ProjectSpeech, audio_commands
+from studio.speech.project_speech import ProjectSpeech, audio_commands, timings_of
 
 Json = dict[str, Any]
 
@@ -205,12 +208,36 @@ def _renamed(motion: Any, name: str) -> Any:
     return dataclasses.replace(motion, name=name)
 
 
+@dataclass(frozen=True)
+class Spoken:
+    """What `speak_into` did: the WAVs it wrote, and the edit that kept the relations."""
+
+    written: list[Path]
+    kept: RelationFix
+
+
 def speak_into(
-    project: Project, out: Path, speech: ProjectSpeech, schedule: Schedule
-) -> list[Path]:
-    """Write each line's WAV beside `out`, point the clips at them and lip-sync every line."""
+    project: Project,
+    out: Path,
+    speech: ProjectSpeech,
+    schedule: Schedule,
+    library: MotionLibrary | None = None,
+) -> Spoken:
+    """Keep every relation on the lines' real lengths, write each line's WAV beside `out`,
+    point the clips at them and lip-sync every line. `schedule` is resolved with `speech`;
+    `library` is the project's motions (default: the built-in ones).
+
+    Composing without speech laid lines out on estimated lengths; the clips tied to them are
+    moved and resized here so the relations hold (studio.engine.relations_fix). Relations that
+    cannot be kept are added to `speech.warnings`, which the commands print."""
     from studio.face.lipsync import lipsync_commands
 
+    kept = enforce_relations(project, schedule, library)
+    speech.warnings.extend(kept.problems)
+    if kept.children:
+        kept.do(project)
+        _clear_moved_lines(project, schedule, kept.moved)
+        schedule = resolve(project, timings_of(project, speech))
     commands, written = audio_commands(project, speech, out)
     Macro("Attach speech audio", commands).do(project)
     # Each lip-sync is planned on the project as the previous one left it: it removes keys by
@@ -221,16 +248,37 @@ def speak_into(
             lipsync_commands(
                 project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
             ).do(project)
-    return written
+    return Spoken(written, kept)
+
+
+def _clear_moved_lines(project: Project, before: Schedule, moved: tuple[str, ...]) -> None:
+    """Removes the viseme keys a moved line leaves where it was: the lip-sync that follows
+    clears only the span each line has now (keys anchored to time ids stay, as there)."""
+    from studio.face.lipsync import viseme_track_of
+
+    for clip_id in moved:
+        span = before.clip_ranges.get(clip_id)
+        if span is None or not isinstance(project.clip(clip_id).content, SpeechContent):
+            continue
+        track, was = viseme_track_of(project, clip_id), span.shifted(before.origin_s)
+        stale = [
+            i
+            for i, key in enumerate(track.keys)
+            if isinstance(key, VisemeKey)
+            and key.time.is_absolute
+            and was.contains(key.time.offset_s)
+        ]
+        Macro("Clear moved lip-sync", [RemoveKey(track.id, i) for i in reversed(stale)]).do(project)
 
 
 def cmd_speak(args: argparse.Namespace) -> int:
-    """Synthesise every line, write the WAVs beside the project, lip-sync, save."""
+    """Synthesise every line, keep the relations, write the WAVs beside the project, lip-sync,
+    save."""
     source = Path(args.file)
     out = Path(args.out) if args.out else source
     result, speech, schedule = load_spoken(args.file)
     project = result.project
-    written = speak_into(project, out, speech, schedule)
+    spoken = speak_into(project, out, speech, schedule, result.library)
     try:
         eml.write(project, out)
     except OSError as e:
@@ -238,9 +286,10 @@ def cmd_speak(args: argparse.Namespace) -> int:
     for w in speech.warnings:
         print(f"{source}: warning: {w}", file=sys.stderr)
     keys = sum(len(t.keys) for t in project.tracks if t.kind is TrackKind.VISEME)
+    kept = f"; to keep the relations {spoken.kept.summary}" if spoken.kept.summary else ""
     print(
-        f"{out}: spoke {len(speech.results)} line(s), wrote {len(written)} WAV file(s),"
-        f" {keys} viseme keys"
+        f"{out}: spoke {len(speech.results)} line(s), wrote {len(spoken.written)} WAV file(s),"
+        f" {keys} viseme keys{kept}"
     )
     return 0
 

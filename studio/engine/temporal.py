@@ -23,6 +23,9 @@ The policy of `solve_move` (the operations and `repeat` use the same planner):
   it; where a relation needs it elsewhere, its offset changes instead.
 * Finally the plan is applied to a copy, resolved again, and every relation that does not hold is
   reported (the schedule's warnings tell the timeline the same).
+
+When a line of speech gets its real length, studio.engine.relations_fix uses the same planner,
+with a policy of its own for lengths, to make the relations hold again.
 """
 
 from __future__ import annotations
@@ -184,11 +187,16 @@ def _closest_start(plan: _Plan, y: str, length: float, start: float, ties: list[
     return min(max(start, lo), hi)
 
 
-def _place(plan: _Plan, y: str) -> bool:
+LengthFit = Callable[[_Plan, str, list[Tie]], float]
+"""How long a clip is to be, given its relations to the clips already placed (it may note a
+new length in the plan): `_fit_length` when clips move, another policy when speech changes."""
+
+
+def _place(plan: _Plan, y: str, fit: LengthFit = _fit_length) -> bool:
     """Places `y` against the clips already placed; False when it neither moves nor must."""
     ties = [t for t in plan.ties(y) if t[2] in plan.shift]
     old, preferred = plan.before[y], plan.followed(y)
-    length = _fit_length(plan, y, ties)
+    length = fit(plan, y, ties)
     start = old.start_s + preferred
     here = TimeRange(start, length)
     if not all(rel.holds(here, plan.range(x)) for _, rel, x in ties):
@@ -200,12 +208,12 @@ def _place(plan: _Plan, y: str) -> bool:
     return True
 
 
-def _propagate(plan: _Plan, seeds: Iterable[str]) -> None:
+def _propagate(plan: _Plan, seeds: Iterable[str], fit: LengthFit = _fit_length) -> None:
     queue = deque(seeds)
     while queue:
         placed = queue.popleft()
         for y in plan.neighbours(placed):
-            if y not in plan.shift and _place(plan, y):
+            if y not in plan.shift and _place(plan, y, fit):
                 queue.append(y)
 
 
