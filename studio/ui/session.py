@@ -114,8 +114,23 @@ class Session(QObject):
         return self._schedule
 
     def _on_spoken(self, clip_ids: frozenset[str]) -> None:
-        """Long lines were synthesised in the background: time them as spoken."""
+        """Long lines were synthesised in the background: time them as spoken, and move or
+        resize what the relations tie to them so every relation holds again (one undo step,
+        "Keep relations …"; what cannot be kept is said)."""
         self.notify(Change(ids=clip_ids))
+        if not clip_ids:
+            return
+        from studio.engine.relations_fix import enforce_relations
+
+        try:
+            fix = enforce_relations(self._project, self.schedule, self._library)
+        except EDIT_ERRORS as e:  # a project the planner cannot read: leave it as it is
+            self.refused.emit(f"Cannot keep the relations: {e}")
+            return
+        if fix.children:
+            self.push(fix)
+        for problem in fix.problems:
+            self.refused.emit(problem)
 
     @property
     def speech(self) -> ProjectSpeech | None:

@@ -16,6 +16,7 @@ import pytest
 from pytestqt.qtbot import QtBot
 
 from studio.formats import eml
+from studio.formats.eml_write import to_bytes
 from studio.model.content import SpeechContent
 from studio.model.markup import Markup
 from studio.model.project import Project
@@ -107,3 +108,40 @@ def test_the_window_shows_the_synthesis_and_its_cancel(qtbot: QtBot) -> None:
         assert window.progress.format().startswith("Synthesising 1 long line")
     qtbot.waitUntil(lambda: not job.running, timeout=60_000)
     assert not window.progress.isVisible()
+
+
+def test_relations_hold_once_a_long_line_is_spoken(qtbot: QtBot, tmp_path: Path) -> None:
+    """Composed without speech, the wave is laid out on the line's estimated length; when the
+    background synthesis gives the real one, the wave is fitted to it as one undo step."""
+    from studio.cli import main
+    from studio.core.time import TimeRange
+    from studio.model.allen import relation_between
+
+    # eSpeak says letters much quicker than the estimate: the line ends before the wave would.
+    words = " ".join(f"{chr(65 + n % 26)}." for n in range(160))
+    path = tmp_path / "scene.eml"
+    assert (
+        main(["compose", f'John waved while he said "{words}"', "-o", str(path), "--no-speech"])
+        == 0
+    )
+    result = eml.read(path)
+    session = Session(result.project, path, result.library)
+
+    def broken() -> list[str]:
+        spans = session.schedule.clip_ranges
+        return [
+            f"{r.a} {r.relation.value} {r.b}"
+            for r in session.project.relations
+            if relation_between(TimeRange(spans[r.a].start_s, spans[r.a].duration_s),
+                                TimeRange(spans[r.b].start_s, spans[r.b].duration_s))
+            is not r.relation
+        ]  # fmt: skip
+
+    assert broken() == []  # on the estimate
+    assert session.speech_timer.busy
+    qtbot.waitUntil(lambda: session.stack.count() == 1, timeout=60_000)
+    assert session.stack.text(0).startswith("Keep relations")
+    assert broken() == []  # on the spoken line
+    before_fix = to_bytes(session.project)
+    session.stack.undo()
+    assert to_bytes(session.project) != before_fix
