@@ -10,22 +10,36 @@ Angles: eye level = the camera at eye height (sellion); low = from below, 25° u
 point and never higher than the chin (so below the head, pitched up); high = 30° above it and
 never lower than the top of the head (pitched down). The camera looks along its -Z with +Y up, as
 a VRML Viewpoint does.
+
+A shot is then placed in its scene (`place_shot`, `shot_camera`): where a prop or another
+character would hide the figure while the shot plays, the camera turns around it or rises
+(studio/director/occlusion.py), and the move says why.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
+from studio.director.occlusion import (
+    CameraMove,
+    Sight,
+    Surroundings,
+    clear_view,
+    placed_points,
+    sight_points,
+)
 from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.sites import body_sites
 from studio.model.content import CameraShotContent
 from studio.model.kinds import CameraAngle, ShotDistance
 from studio.model.project import Character, Clip, Project
+from studio.model.schedule import Schedule
 
 Float = NDArray[np.float64]
 Vec3 = tuple[float, float, float]
@@ -155,6 +169,23 @@ def _fitted_distance(skeleton: Skeleton, shot: ShotDistance, angle: CameraAngle)
     return far
 
 
+@lru_cache(maxsize=256)
+def _figure_framing(loa: int, scale: float, shot: ShotDistance, angle: CameraAngle) -> Float:
+    """(2, 3) camera and look-at point of a shot in the figure's own axes: fitting the distance
+    is slow and depends only on the figure, so it is done once per figure and shot."""
+    skeleton = Skeleton.standard(loa, scale)
+    d = _fitted_distance(skeleton, shot, angle)
+    look = region_corners(skeleton, shot).mean(axis=0)
+    eye = np.array([look[0], _camera_height(skeleton, angle, float(look[1]), d), look[2] + d])
+    out = np.array([eye, look])
+    out.flags.writeable = False
+    return out
+
+
+def _local_framing(character: Character, shot: ShotDistance, angle: CameraAngle) -> Float:
+    return _figure_framing(character.loa, float(character.scale), shot, angle)
+
+
 def orientation_towards(forward: Float) -> tuple[float, float, float, float]:
     """The quaternion turning -Z into `forward` with no roll (the camera's up stays up)."""
     f = forward / np.linalg.norm(forward)
@@ -174,11 +205,7 @@ def frame_character(
     root_offset_m: Vec3 = (0.0, 0.0, 0.0),
 ) -> ShotCamera:
     """The camera for one shot of one character, standing at its placement (+ `root_offset_m`)."""
-    skeleton = Skeleton.standard(character.loa, character.scale)
-    d = _fitted_distance(skeleton, shot, angle)
-    look = region_corners(skeleton, shot).mean(axis=0)
-    eye = np.array([look[0], _camera_height(skeleton, angle, float(look[1]), d), look[2] + d])
-    world = _local_to_world(character, np.array([eye, look]), root_offset_m)
+    world = _local_to_world(character, _local_framing(character, shot, angle), root_offset_m)
     position, target = world[0], world[1]
     return ShotCamera(
         (float(position[0]), float(position[1]), float(position[2])),
@@ -203,14 +230,87 @@ def shot_target(project: Project, target: str) -> Character:
     return project.characters[0] if project.characters else Character("scenery", "scenery")
 
 
-def shot_camera(
-    project: Project, clip: Clip, t: float, root_offset_m: Vec3 = (0.0, 0.0, 0.0)
-) -> ShotCamera:
-    """The camera of a camera clip at project time `t`. Characters are framed where they are
-    placed; a caller that evaluated the body passes the root's travel at `t` as `root_offset_m`
-    (the camera follows it)."""
+@dataclass(frozen=True)
+class PlacedShot:
+    """A shot's camera where it films from in its scene, and how it moved off the framing."""
+
+    camera: ShotCamera
+    move: CameraMove
+
+
+def shot_move(
+    character: Character, shot: ShotDistance, angle: CameraAngle, sight: Sight | None
+) -> tuple[Float, Float, CameraMove]:
+    """(camera (3,), look-at point (3,), move) of the shot framed at the character's placement,
+    moved (if need be) to the nearest place from which nothing in `sight` hides the figure."""
+    eye, look = placed_points(character, _local_framing(character, shot, angle))
+    if sight is None or sight.empty:
+        return eye, look, CameraMove()
+    moved, move = clear_view(eye, look, sight_points(character), sight)
+    return moved, look, move
+
+
+def place_shot(
+    character: Character, shot: ShotDistance, angle: CameraAngle, sight: Sight | None
+) -> PlacedShot:
+    """The shot framed at the character's placement, moved (if need be) to the nearest place
+    from which nothing in `sight` hides the figure; None or an empty sight: the framing."""
+    eye, look, move = shot_move(character, shot, angle, sight)
+    if not move.moved:
+        return PlacedShot(frame_character(character, shot, angle), move)
+    moved = ShotCamera(
+        (float(eye[0]), float(eye[1]), float(eye[2])),
+        orientation_towards(look - eye),
+        (float(look[0]), float(look[1]), float(look[2])),
+        FRAMES[shot].field_of_view_rad,
+    )
+    return PlacedShot(moved, move)
+
+
+def shot_placement(
+    project: Project,
+    clip: Clip,
+    schedule: Schedule | None = None,
+    surroundings: Surroundings | None = None,
+) -> PlacedShot:
+    """Where a camera clip films from, its target at its placement: the framing, moved off
+    whatever would hide the target while the clip plays (on `schedule`, the project's resolved
+    one when not given)."""
     content = clip.content
     if not isinstance(content, CameraShotContent):
         raise TypeError(f"clip {clip.id} is not a camera shot")
     character = shot_target(project, content.target)
-    return frame_character(character, content.shot, content.angle, root_offset_m)
+    around = surroundings or Surroundings(project, schedule)
+    if around.empty:
+        return PlacedShot(frame_character(character, content.shot, content.angle), CameraMove())
+    span = around.schedule.clip_ranges.get(clip.id)
+    sight = around.around(character.id, (span.start_s, span.end_s) if span else None)
+    return place_shot(character, content.shot, content.angle, sight)
+
+
+def shot_camera(
+    project: Project,
+    clip: Clip,
+    t: float,
+    root_offset_m: Vec3 = (0.0, 0.0, 0.0),
+    schedule: Schedule | None = None,
+) -> ShotCamera:
+    """The camera of a camera clip at project time `t`. Characters are framed where they are
+    placed; a caller that evaluated the body passes the root's travel at `t` as `root_offset_m`
+    (the camera follows it). Where something would hide the target during the clip, the camera
+    films from the nearest clear place instead (`shot_placement`, on `schedule`)."""
+    content = clip.content
+    if not isinstance(content, CameraShotContent):
+        raise TypeError(f"clip {clip.id} is not a camera shot")
+    character = shot_target(project, content.target)
+    placed = shot_placement(project, clip, schedule)
+    if not placed.move.moved:
+        return frame_character(character, content.shot, content.angle, root_offset_m)
+    c, d = placed.camera, np.asarray(root_offset_m, np.float64)
+    position, look = np.array(c.position_m) + d, np.array(c.look_at_m) + d
+    return ShotCamera(
+        (float(position[0]), float(position[1]), float(position[2])),
+        c.orientation,
+        (float(look[0]), float(look[1]), float(look[2])),
+        c.field_of_view_rad,
+    )

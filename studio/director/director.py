@@ -10,7 +10,9 @@ focus, a new shot starts (again no sooner than `min_shot_s`) when the framing ch
 dialogue's speaker changes, or the focused point's strongest emotion calls for another distance
 or angle. A shot films a character: the character itself, a dialogue's current speaker, the
 scenery's first character (always a long shot). Pinned shots on the camera track stay, and the
-director fills only the time between them.
+director fills only the time between them. Where a prop or another character would hide the
+filmed figure during a shot, its camera films from the nearest clear place instead
+(studio/director/occlusion.py), and the shot's rule says so.
 
 Lights: a cue (key, fill and back clip) per shot, and a new one within a shot when the filmed
 point's strongest emotion changes or its intensity moves by `light_step`, at most one per
@@ -22,13 +24,14 @@ from __future__ import annotations
 
 import bisect
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from studio.core.time import TimeExpr
+from studio.director.cinematography import shot_move, shot_target
 from studio.director.emotion import (
     EmotionKey,
     EmotionTimeline,
@@ -38,6 +41,7 @@ from studio.director.emotion import (
 )
 from studio.director.lighting import light_contents
 from studio.director.music import MusicLibrary, project_seed
+from studio.director.occlusion import Surroundings
 from studio.director.poi import POIKind, SampledPOIs, sample_points
 from studio.director.rules import DirectorRules, rules_for
 from studio.edit import Command, InsertClip, Macro, RemoveClip
@@ -300,11 +304,35 @@ def plan(
         for a, b in free_spans(duration, [(x.start_s, x.end_s) for x in shots]):
             shots += _shots_between(s, a, b, cast, focus_at)
     shots.sort(key=lambda x: x.start_s)
+    shots = _placed(project, schedule, shots)
     spans = [(x.start_s, x.end_s) for x in shots] or [(0.0, duration)]
     lights = _light_cues(s, spans, focus_at)
     lib = library if library is not None else MusicLibrary.catalogue()
     music = _music_cues(s, duration, focus_at, lib, project_seed(project))
     return DirectorPlan(tuple(shots), tuple(lights), tuple(music), sp, kept)
+
+
+def _placed(project: Project, schedule: Schedule, shots: list[Shot]) -> list[Shot]:
+    """The shots, each new one's rule saying where its camera moved so that nothing hides its
+    target while it plays (the renderers place the camera the same way, from the clip)."""
+    around = Surroundings(project, schedule)
+    if around.empty:
+        return shots
+    notes: dict[tuple[object, ...], str] = {}
+    out = []
+    for shot in shots:
+        if shot.pinned:
+            out.append(shot)
+            continue
+        character = shot_target(project, shot.target)
+        sight = around.around(character.id, (shot.start_s, shot.end_s))
+        # Where nobody walks, every shot of a kind is placed alike: once is enough.
+        key = (character.id, shot.shot, shot.angle, None if around.moving else sight.key)
+        if around.moving or key not in notes:
+            notes[key] = shot_move(character, shot.shot, shot.angle, sight)[2].note
+        note = notes[key]
+        out.append(replace(shot, rule=f"{shot.rule}; {note}") if note else shot)
+    return out
 
 
 class _Ids:

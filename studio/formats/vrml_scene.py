@@ -1,5 +1,7 @@
 """The scene around the figures: speech and music as Sounds on the master clock, the director's
 camera as one Viewpoint and the three-point lights as PointLights, stepping at cuts and cues.
+Each shot's camera films from where the preview's does: moved off props and characters that
+would hide its target (studio/director/occlusion.py).
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ import numpy as np
 
 from studio import __version__
 from studio.core.atomic import atomic_write_bytes
-from studio.director.cinematography import ShotCamera, frame_character, shot_target
+from studio.director.cinematography import ShotCamera, place_shot, shot_target
 from studio.director.lighting import three_point_positions
+from studio.director.occlusion import Surroundings
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.formats.vrml_text import (
@@ -27,6 +30,7 @@ from studio.formats.vrml_world import CUT_S, Float, LightWorld, SoundWorld, Worl
 from studio.model.content import CameraShotContent, LightContent, MusicContent, SpeechContent
 from studio.model.kinds import CameraAngle, LightRole, ShotDistance
 from studio.model.project import Character, Clip, Project
+from studio.model.schedule import Schedule
 
 SKY_COLOR = (0.2, 0.3, 0.5)
 """The plain background, so a figure's pixels are easy to find."""
@@ -112,7 +116,12 @@ def _shot_subject(
 
 
 def _cameras(
-    project: Project, shots: Shots, t: Float, travel: dict[str, Float], fps: float
+    project: Project,
+    shots: Shots,
+    t: Float,
+    travel: dict[str, Float],
+    fps: float,
+    schedule: Schedule | None = None,
 ) -> tuple[Float, Float, Float, float]:
     """The director's camera at each of `t`: positions (N, 3), orientations (N, 4) and the
     points looked at (N, 3), following the target's travel on the floor; and the field of view
@@ -123,10 +132,14 @@ def _cameras(
     positions, looks = np.empty((len(t), 3)), np.empty((len(t), 3))
     orientations = np.empty((len(t), 4))
     fov = 0.0
+    around = Surroundings(project, schedule)
     for i in np.unique(which).tolist():
         at = which == i
         character, shot, angle = _shot_subject(project, shots[i][2] if i >= 0 else None)
-        base = _framed(character, shot, angle)
+        # A shot is placed over its clip's time (as the preview places it), the default
+        # camera over the times it is seen.
+        span = shots[i][:2] if i >= 0 else (float(t[at].min()), float(t[at].max()))
+        base = _framed(around, character, shot, angle, span)
         d = np.zeros((int(at.sum()), 3))
         offset = travel.get(character.id)
         if offset is not None:
@@ -141,18 +154,28 @@ def _cameras(
     return positions, orientations, looks, fov
 
 
-_FRAMED: dict[tuple[str, ShotDistance, CameraAngle], ShotCamera] = {}
+_FRAMED: dict[tuple[object, ...], ShotCamera] = {}
+FRAMED_KEPT = 512
+"""Placed shots kept between exports (their keys hold the surroundings' samples)."""
 
 
-def _framed(character: Character, shot: ShotDistance, angle: CameraAngle) -> ShotCamera:
-    """The shot at the character's placement (fitting a shot is slow: once per shot kind)."""
-    key = (
-        f"{character.id}{character.position}{character.heading_deg}{character.scale}",
-        shot,
-        angle,
-    )
+def _framed(
+    around: Surroundings,
+    character: Character,
+    shot: ShotDistance,
+    angle: CameraAngle,
+    span_s: tuple[float, float],
+) -> ShotCamera:
+    """The shot at the character's placement, moved off what would hide it over `span_s`
+    (fitting and placing a shot is slow: once per shot kind and surroundings)."""
+    c = character
+    sight = None if around.empty else around.around(c.id, span_s)
+    figure = (c.id, c.loa, c.scale, c.position, c.heading_deg)
+    key = (figure, shot, angle, sight.key if sight is not None else None)
     if key not in _FRAMED:
-        _FRAMED[key] = frame_character(character, shot, angle)
+        if len(_FRAMED) >= FRAMED_KEPT:
+            _FRAMED.clear()
+        _FRAMED[key] = place_shot(character, shot, angle, sight).camera
     return _FRAMED[key]
 
 
@@ -215,7 +238,7 @@ def sample_scene(
     t_cam = _with_cuts(times, _cut_times(project, ev, ("camera", "light"), world.duration_s))
     # Travel was sampled on the frame grid: index it by frame.
     positions, orientations, looks, fov = _cameras(
-        project, _shots(project, ev), t_cam, travel, world.fps
+        project, _shots(project, ev), t_cam, travel, world.fps, ev.schedule
     )
     world.camera_position = reduced(t_cam, positions)
     world.camera_orientation = reduced(t_cam, orientations, 5)

@@ -26,7 +26,7 @@ from studio.face.model import face_model
 from studio.model.content import LightContent
 from studio.model.kinds import LightRole, TrackKind, VisemeSet
 from studio.model.project import Project
-from studio.preview.camera import CameraView, framing_camera, from_shot
+from studio.preview.camera import CameraView, FramingTurn, default_turn, framing_camera, from_shot
 
 Float = NDArray[np.float64]
 Color = tuple[float, float, float]
@@ -157,6 +157,7 @@ class SceneBuilder:
         self.aspect = aspect
         self._has_props = bool(self.project.props)
         self._shots: dict[str, CameraView] = {}
+        self._turns: dict[float, FramingTurn] = {}
 
     def characters(self, t: float) -> tuple[CharacterFrame, ...]:
         frames = []
@@ -199,7 +200,7 @@ class SceneBuilder:
                     offset = (float(root[0] - c.position[0]), 0.0, float(root[2] - c.position[2]))
             shot = self._shots.get(clip.id)
             if shot is None:  # the fitted shot depends only on the clip: cache it
-                shot = from_shot(shot_camera(self.project, clip, t))
+                shot = from_shot(shot_camera(self.project, clip, t, schedule=self.ev.schedule))
                 self._shots[clip.id] = shot
             return _moved(shot, offset), True
         points = [np.zeros((1, 3))]
@@ -209,7 +210,14 @@ class SceneBuilder:
             points += [frame.joint_positions, feet, head_top(frame)[None]]
         if not chars:
             points.append(np.array([[0.0, 1.7, 0.0]]))
-        return framing_camera(np.concatenate(points), self.aspect), False
+        turn = self._turns.get(self.aspect)
+        if turn is None:  # decided once for the whole project, so the camera does not jump
+            turn = default_turn(self.project, self.aspect, self.ev.schedule)
+            self._turns[self.aspect] = turn
+        camera = framing_camera(
+            np.concatenate(points), self.aspect, yaw_rad=turn.yaw_rad, pitch_rad=turn.pitch_rad
+        )
+        return camera, False
 
     def lights(self, t: float, camera: CameraView) -> tuple[LightFrame, ...]:
         places = three_point_positions(camera.eye_m, camera.target_m)
