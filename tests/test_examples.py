@@ -15,6 +15,7 @@ import pytest
 from studio.cli import main
 from studio.cli.engine_cmds import pose_json
 from studio.engine.prop_motion import prop_transforms
+from studio.engine.props import catalogue
 from studio.formats import eml
 from studio.formats.spoken import evaluator_for, load_spoken
 from studio.preview.png import decode_png
@@ -181,12 +182,16 @@ def test_props_the_cup_goes_with_the_hand(capsys: pytest.CaptureFixture[str]) ->
     path = EXAMPLES / "props.eml"
     info = info_of(path, capsys)
     assert {p["kind"] for p in info["props"]} == {"cup", "table"}
-    assert [c["name"] for c in clips(info, "body")] == ["pick_up", "put_down", "walk"]
+    assert [c["name"] for c in clips(info, "body")] == ["pick_up", "put_on", "walk"]
     result, _, schedule = load_spoken(str(path))
     ev = evaluator_for(result, schedule)
     start = prop_transforms(ev, 0.0)["cup1"].translation
     end = prop_transforms(ev, schedule.duration_s)["cup1"].translation
     assert np.linalg.norm(np.asarray(end) - np.asarray(start)) > 2.0  # carried to the table
+    table = next(p for p in result.project.props if p.id == "table1")
+    top = catalogue()["table"].top_surface()
+    assert top is not None and abs(end[1] - top.height_m) < 0.01  # on its top, not the floor
+    assert top.covers(np.asarray(end) - np.asarray(table.position))
 
 
 def test_imported_cmu_walk_walks_forward(capsys: pytest.CaptureFixture[str]) -> None:

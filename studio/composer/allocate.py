@@ -6,17 +6,21 @@ locomotion gets the loops its path needs.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from studio.composer.put_on import WALK, Floor, PutOn, stage_put_on
 from studio.composer.semantics import Event, Interpreter, PropRef
 from studio.core.time import TimeExpr
+from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
-from studio.engine.props import UnknownPurposeError, catalogue
+from studio.engine.prop_motion import SET_DOWN
+from studio.engine.props import PropEntry, UnknownPropError, UnknownPurposeError, catalogue
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.sites import FAR_DISTANCE_M, NEAR_DISTANCE_M
 from studio.model.content import AnimationContent, ClipContent, SpeechContent
@@ -26,9 +30,13 @@ from studio.model.project import Character, Clip, Project, Prop, track_id
 from studio.model.schedule import estimate_word_times
 
 CHARACTER_SPACING_M = 1.2
+OVERSHOOT_PASSES = 0.2
+"""How far past a goal's front (in passes) a walk to it may end, rather than stop a pass short."""
 """New characters stand this far apart along +X, facing +Z."""
-HAND_ANIMATIONS = frozenset({"pick_up", "put_down", "give", "throw", "drink", "push", "pull"})
-RELEASES = frozenset({"put_down", "give", "throw"})
+HAND_ANIMATIONS = frozenset(
+    {"pick_up", "put_down", "put_on", "give", "throw", "drink", "push", "pull"}
+)
+RELEASES = frozenset({"put_down", "put_on", "give", "throw"})
 _VOICE_ELEMENTS = (("volume", "level"), ("pitch", "base"), ("rate", "speed"))
 
 SpeechLength = Callable[[Markup, Character], float]
@@ -76,10 +84,13 @@ class Block:
     event: Event
     items: list[Item] = field(default_factory=list)
     start_s: float = 0.0
+    links: list[tuple[Item, Item]] = field(default_factory=list)
+    """Clips of the block that follow one another (the walk to a table meets the put on it)."""
 
     @property
     def length_s(self) -> float:
-        return max((i.length_s for i in self.items), default=0.0)
+        """Until its last clip ends (a walk to a table, then the put on it, are one block)."""
+        return max((i.end_s - self.start_s for i in self.items), default=0.0)
 
     @property
     def end_s(self) -> float:
@@ -110,6 +121,8 @@ class Stage:
     new_props: list[str] = field(default_factory=list)
     held: dict[str, str] = field(default_factory=dict)
     headings: dict[str, float] = field(default_factory=dict)
+    ground: dict[str, np.ndarray] = field(default_factory=dict)
+    """Where a character stands after the walks to goals (and to surfaces) allocated so far."""
 
 
 class Allocator:
@@ -162,7 +175,11 @@ class Allocator:
             if e.recipient:
                 self.character(e.recipient)
             if e.animation is not None:
-                b.items.append(self._animation(e, agent))
+                item = self._animation(e, agent)
+                self._walked(e, agent, item)
+                staged = self._put_on(e, agent, item)
+                b.items.extend(staged)
+                b.links.extend(itertools.pairwise(staged))
             if e.speech is not None:
                 b.items.append(self._speech(e, agent))
         return b
@@ -191,6 +208,100 @@ class Allocator:
         track = track_id(TrackKind.BODY, agent, channel)
         loopable = motion.loop is LoopMode.CYCLE and e.goal is None
         return Item(agent, track, content, motion.duration_s, loops, loopable, words=e.clause.text)
+
+    # -- putting a held prop on another -------------------------------------------------------
+    def _walked(self, e: Event, agent: str, item: Item) -> None:
+        """A walk to a goal moves where the character stands, for a later put on a surface."""
+        content = item.content
+        assert isinstance(content, AnimationContent)
+        motion = self.library[content.animation]
+        if e.goal is not None and motion.loop is LoopMode.CYCLE:
+            travel = item.loops * float(np.linalg.norm(motion.advance_m))
+            self.stage.ground[agent] = self._ground(agent) + self._forward(agent) * travel
+
+    def _put_on(self, e: Event, agent: str, item: Item) -> list[Item]:
+        """`item`, and the walk before it, as staged to put its prop on `e.surface`."""
+        content = item.content
+        assert isinstance(content, AnimationContent)
+        surface = e.surface
+        if surface is None or content.animation not in SET_DOWN:
+            return [item]
+        entry = catalogue().resolve(surface.kind).entry
+        if content.prop is None or entry.top_surface() is None:
+            self.place(surface, agent, abs(float(entry.site("x_front")[2])))
+            if entry.top_surface() is None:
+                self.interp.problems.append(
+                    f"'{e.clause.text}': nothing stays on a {surface.kind}; put on the floor"
+                )
+            return [item]
+        staged = self._stage_put_on(agent, surface, content.prop)
+        item.content = AnimationContent(staged.animation, prop=content.prop)
+        item.pass_s = self.library[staged.animation].duration_s
+        items = [item]
+        if staged.walk_passes:
+            walk = self._walk_item(e, agent, staged.walk_passes)
+            item.start_s = walk.end_s
+            items.insert(0, walk)
+            self.stage.ground[agent] = (
+                self._ground(agent) + self._forward(agent) * walk.loops * self._stride()
+            )
+        self._report_put_on(e, agent, surface, content.prop, staged)
+        return items
+
+    def _stage_put_on(self, agent: str, surface: PropRef, held: str) -> PutOn:
+        character = self.character(agent)
+        placed = self.stage.props.get(surface.id)
+        held_prop = self.stage.props.get(held)
+        floor = [
+            Floor(np.array(p.position), _radius(p.kind))
+            for p in self.stage.props.values()
+            if p.id != surface.id and p.position[1] < 1e-6
+        ]
+        staged = stage_put_on(
+            ground_m=self._ground(agent),
+            heading_deg=self.stage.headings.get(agent, character.heading_deg),
+            surface=catalogue().resolve(surface.kind).entry,
+            surface_at=None if placed is None else np.array(placed.position),
+            held=None if held_prop is None else _entry_or_none(held_prop.kind),
+            floor=floor,
+            library=self.library,
+            skeleton=Skeleton.standard(character.loa, character.scale),
+        )
+        if placed is None and staged.surface_at is not None:
+            x, _, z = (round(float(v), 6) for v in staged.surface_at)
+            prop = Prop(surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z))
+            self.stage.props[surface.id] = prop
+            self.stage.new_props.append(surface.id)
+        return staged
+
+    def _report_put_on(
+        self, e: Event, agent: str, surface: PropRef, held: str, staged: PutOn
+    ) -> None:
+        walk = f"walks {staged.walk_passes} pass(es), " if staged.walk_passes else ""
+        y = staged.release_m[1]
+        self.notes.append(
+            f"{agent} {walk}puts {held} on {surface.id} ({staged.animation}: the hand lets go"
+            f" {y:.2f} m high)"
+        )
+        if not staged.over_top:
+            self.interp.problems.append(
+                f"'{e.clause.text}': {agent} cannot reach over {surface.id} from where"
+                f" {agent} stands; {held} may land beside it"
+            )
+
+    def _ground(self, agent: str) -> np.ndarray:
+        found = self.stage.ground.get(agent)
+        return np.array(self.character(agent).position) if found is None else found
+
+    def _stride(self) -> float:
+        return float(np.linalg.norm(self.library[WALK].advance_m))
+
+    def _walk_item(self, e: Event, agent: str, passes: int) -> Item:
+        motion = self.library[WALK]
+        row = registration_row(motion, self.project.registration.get(motion.name))
+        track = track_id(TrackKind.BODY, agent, channel_for(row))
+        content = AnimationContent(WALK)
+        return Item(agent, track, content, motion.duration_s, passes, words=e.clause.text)
 
     def _handled(self, e: Event, agent: str, ref: PropRef) -> str:
         entry = catalogue().resolve(ref.kind).entry
@@ -226,6 +337,15 @@ class Allocator:
                 goal, agent, -NEAR_DISTANCE_M if e.path == "from" else FAR_DISTANCE_M + front
             )
             distance = advance_m * max(2, e.loops)
+        elif is_new and advance_m > 0:
+            # A prop the sentence brings in stands where the walk's whole passes end, so the
+            # walker stops at its front (or inside it), never in it.
+            stop = inside if e.path == "into" else front
+            loops = max(1, round((FAR_DISTANCE_M + front - stop) / advance_m))
+            self.place(goal, agent, loops * advance_m + stop)
+            distance = loops * advance_m
+            self.notes.append(f"{agent} walks {distance:.1f} m {e.path} {goal.id}: {loops} passes")
+            return loops
         else:
             prop = self.place(goal, agent, FAR_DISTANCE_M + front)
             here = np.array(self.character(agent).position)
@@ -234,7 +354,13 @@ class Allocator:
                 self._face(agent, there - here)
             gap = float(np.linalg.norm((there - here)[[0, 2]]))
             distance = gap - (inside if e.path == "into" else front)
-        loops = max(1, math.ceil(distance / advance_m - 1e-6)) if advance_m > 0 else e.loops
+        # Whole passes that stop short of the goal rather than walk into it (at most a fifth of
+        # a pass beyond its front).
+        loops = (
+            max(1, math.floor(distance / advance_m + OVERSHOOT_PASSES))
+            if advance_m > 0
+            else e.loops
+        )
         self.notes.append(f"{agent} walks {distance:.1f} m {e.path} {goal.id}: {loops} passes")
         return loops
 
@@ -257,6 +383,18 @@ class Allocator:
         length = self.speech_length(markup, self.character(narrator))
         track = track_id(TrackKind.SPEECH, narrator, None)
         return Item(narrator, track, SpeechContent(markup), length, words=text)
+
+
+def _entry_or_none(kind: str) -> PropEntry | None:
+    try:
+        return catalogue().resolve(kind).entry
+    except UnknownPropError:
+        return None
+
+
+def _radius(kind: str) -> float:
+    entry = _entry_or_none(kind)
+    return 0.15 if entry is None else entry.base_radius_m
 
 
 def voiced_markup(text: str, voice: dict[str, str]) -> Markup:

@@ -174,6 +174,7 @@ class Composer:
         for b in blocks:
             self._unclash(b)
             self.placed.extend(b.items)
+            self.relations += b.links
             if len(b.event.agents) > 1 and len(b.items) > 1:
                 first = [next(i for i in b.items if i.character == a) for a in b.event.agents]
                 self.relations += [(first[0], other) for other in first[1:]]

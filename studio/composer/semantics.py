@@ -17,6 +17,7 @@ from studio.composer.parse import Clause, Mention, NounPhrase, Sentence
 from studio.core.ids import next_id, slug, unique_id
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
+from studio.engine.prop_motion import SET_DOWN
 from studio.engine.props import UnknownPropError, catalogue
 from studio.model.kinds import Expression, PropClass
 from studio.model.project import Project
@@ -52,6 +53,8 @@ class Event:
     loops: int = 1
     prop: PropRef | None = None
     goal: PropRef | None = None
+    surface: PropRef | None = None
+    """What a set-down puts its prop on ("on the table"); None: the floor."""
     path: str | None = None
     recipient: str | None = None
     speech: str | None = None
@@ -191,8 +194,11 @@ class Interpreter:
     def _action(self, e: Event, sense: VerbSense) -> None:
         c = e.clause
         e.sense, e.animation = sense, sense.animation
-        nps = [*c.objects, *(np for role, np in c.paths if role == "at")]
-        goals = [(role, np) for role, np in c.paths if role != "at"]
+        places = [np for role, np in c.paths if role in ("at", "on")]
+        if sense.animation in SET_DOWN:
+            places = self._surface(e, c, places)
+        nps = [*c.objects, *places]
+        goals = [(role, np) for role, np in c.paths if role not in ("at", "on")]
         if sense.path is not None and c.objects:
             goals.insert(0, (sense.path, c.objects[0]))
             nps = nps[1:]
@@ -204,6 +210,15 @@ class Interpreter:
             e.recipient = self.character(c.persons[0])
             self.last_agents = e.agents
         e.loops = self._loops(e, sense)
+
+    def _surface(self, e: Event, c: Clause, places: list[NounPhrase]) -> list[NounPhrase]:
+        """Take a set-down's "on the table" as the surface it puts its prop on (the floor is
+        none); the other places stay."""
+        on = next((np for role, np in c.paths if role == "on"), None)
+        if on is None:
+            return places
+        e.surface = self.prop(on)
+        return [np for np in places if np is not on]
 
     def _loops(self, e: Event, sense: VerbSense) -> int:
         c = e.clause

@@ -2,35 +2,58 @@
 
 A body clip whose `prop` names a prop acts on it. `GRASP_EVENTS` says, per library animation,
 at which fraction of the clip the hand takes the prop (`attach`: pick_up, and drink, which
-lifts a cup it was given) or lets it go (`release`: put_down, give, throw). From an attach on,
-the prop is a `HeldProp` on the hand site of the posture its catalogue entry names for the
-purpose, keeping the turn it had relative to the hand; after a release it stays where the hand
-left it. Props the catalogue does not know are held at the hand site as they are.
+lifts a cup it was given) or lets it go (`release`: put_down, put_on, give, throw). From an
+attach on, the prop is a `HeldProp` on the hand site of the posture its catalogue entry names
+for the purpose, keeping the turn it had relative to the hand. Props the catalogue does not
+know are held at the hand site as they are.
+
+After a give or a throw the prop stays where the hand left it. A set-down (`SET_DOWN`:
+put_down, put_on) lets it come to rest upright, keeping its heading, on what is under it: the
+highest flat top (`PropEntry.top_surface`, a table's top) of a prop lying there whose footprint,
+grown by `SUPPORT_MARGIN_M`, holds the prop's base and whose top is no more than
+`SUPPORT_TOLERANCE_M` above it, clamped inside that footprint; else the floor. It rests there
+from the moment of release on (a cup put_on lets go within a few mm of a table's top; the
+squat of put_down lets go about 0.4 m above the floor, so that cup drops in one frame).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.engine.grasp import HeldProp, attach, pick_up, site_transform
 from studio.engine.hand_postures import posture
 from studio.engine.humanoid import PoseResult, Skeleton
-from studio.engine.props import RigidTransform, catalogue
+from studio.engine.motion import Motion
+from studio.engine.props import PropEntry, RigidTransform, catalogue
+from studio.engine.sites import site_position
 from studio.model.content import AnimationContent
 from studio.model.project import Prop
+
+Float = NDArray[np.float64]
 
 GRASP_EVENTS: dict[str, tuple[str, float]] = {
     "pick_up": ("attach", 0.55),
     "drink": ("attach", 0.1),
     "put_down": ("release", 0.6),
+    "put_on": ("release", 0.5625),
     "give": ("release", 0.7),
     "throw": ("release", 0.5),
 }
 """Animation -> (what its hand does to the clip's prop, at which fraction of the clip)."""
+
+SET_DOWN = ("put_down", "put_on")
+"""Releases that set the prop down on what is under it: put_down reaches the floor, put_on a
+table-high top (the composer picks the one whose hand gets nearest the surface)."""
+SUPPORT_MARGIN_M = 0.15
+"""A base let go this close outside a top's edge still lands on it, pushed inside."""
+SUPPORT_TOLERANCE_M = 0.10
+"""A base let go this far below a top (the hand pressed it down) still rests on it."""
 
 
 @dataclass(frozen=True)
@@ -39,6 +62,7 @@ class PropEvent:
     prop_id: str
     character: str
     action: str  # "attach" or "release"
+    animation: str = ""
 
 
 def prop_events(ev: Evaluator) -> list[PropEvent]:
@@ -61,13 +85,39 @@ def prop_events(ev: Evaluator) -> list[PropEvent]:
                         content.prop,
                         character.id,
                         action,
+                        content.animation,
                     )
                 )
     return sorted(events, key=lambda e: e.time_s)
 
 
+def release_point(motion: Motion, skeleton: Skeleton, hand: str = "right") -> Float:
+    """Where a releasing motion's grip site lets go when it plays alone: (3,) m in the figure's
+    frame from the ground point it starts on (+Z ahead, +X its left)."""
+    event = GRASP_EVENTS.get(motion.name)
+    if event is None or event[0] != "release":
+        raise ValueError(f"{motion.name!r} lets nothing go")
+    t = np.array([event[1] * motion.duration_s])
+    rotations, translation = motion.sample(t)
+    local = skeleton.rest_rotations((1,))
+    for m, joint in enumerate(motion.joints):
+        if skeleton.has(joint):
+            local[:, skeleton.index(joint)] = rotations[:, m]
+    root = None
+    if translation is not None:
+        root = translation - motion.sample(np.zeros(1))[1]
+    site = posture("grip").site_for(hand)
+    assert site is not None
+    point: Float = site_position(skeleton, skeleton.global_transforms(local, root), site)[0]
+    return point
+
+
 def _rest(prop: Prop) -> RigidTransform:
     return RigidTransform.of(quat.identity(), np.asarray(prop.position, np.float64))
+
+
+def _entry(prop: Prop) -> PropEntry | None:
+    return catalogue().resolve(prop.kind).entry if prop.kind in catalogue() else None
 
 
 def _hand_frame(ev: Evaluator, character: str, t: float) -> tuple[Skeleton, PoseResult]:
@@ -78,7 +128,7 @@ def _hand_frame(ev: Evaluator, character: str, t: float) -> tuple[Skeleton, Pose
 
 def _held(ev: Evaluator, prop: Prop, where: RigidTransform, e: PropEvent) -> HeldProp:
     skeleton, posed = _hand_frame(ev, e.character, e.time_s)
-    entry = catalogue().resolve(prop.kind).entry if prop.kind in catalogue() else None
+    entry = _entry(prop)
     if entry is not None and "pick_up" in entry.purposes():
         return pick_up(prop, entry, where, skeleton, posed, character=e.character, hand="right")
     site = posture("grip").site_for("right")
@@ -86,22 +136,72 @@ def _held(ev: Evaluator, prop: Prop, where: RigidTransform, e: PropEvent) -> Hel
     return attach(prop, site, character=e.character)
 
 
+def _upright(rotation: Float) -> Float:
+    """The turn about +Y of `rotation`: its heading, with tilt dropped."""
+    front = quat.rotate(rotation, np.array([0.0, 0.0, 1.0]))
+    if math.hypot(front[0], front[2]) < 1e-6:
+        left = quat.rotate(rotation, np.array([1.0, 0.0, 0.0]))
+        yaw = math.atan2(-left[2], left[0])
+    else:
+        yaw = math.atan2(front[0], front[2])
+    return quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), yaw)
+
+
+def resting_place(
+    prop: Prop, let_go: RigidTransform, lying: dict[str, tuple[Prop, RigidTransform]]
+) -> RigidTransform:
+    """Where `prop`, let go at `let_go`, comes to rest: on the highest top under its base among
+    the props `lying` (id -> prop, transform), else on the floor; upright, keeping its heading."""
+    origin = np.asarray(let_go.translation, np.float64)
+    entry = _entry(prop)
+    inset = entry.base_radius_m if entry is not None else 0.0
+    best = np.array([origin[0], 0.0, origin[2]])
+    for other, where in lying.values():
+        other_entry = _entry(other)
+        top = other_entry.top_surface() if other_entry is not None else None
+        if top is None or other.id == prop.id:
+            continue
+        local = where.inverse().apply(origin)
+        height = float(where.apply([0.0, top.height_m, 0.0])[1])
+        if height <= best[1] or origin[1] < height - SUPPORT_TOLERANCE_M:
+            continue
+        if not top.covers(local, SUPPORT_MARGIN_M):
+            continue
+        x, z = top.clamp(local, inset)
+        best = where.apply([x, top.height_m, z])
+    return RigidTransform(_upright(let_go.rotation), best)
+
+
 def prop_transforms(ev: Evaluator, t: float) -> dict[str, RigidTransform]:
-    """Every prop's world transform at project time `t`."""
+    """Every prop's world transform at project time `t`.
+
+    The events up to `t` are played in time order over all props at once, so a prop set down
+    finds the others where they lie at that moment.
+    """
+    props = {p.id: p for p in ev.project.props}
+    lying = {p.id: _rest(p) for p in ev.project.props}
+    held: dict[str, HeldProp] = {}
+    for e in prop_events(ev):
+        prop = props.get(e.prop_id)
+        if e.time_s > t or prop is None:
+            continue
+        if e.action == "attach":
+            held[prop.id] = _held(ev, prop, lying[prop.id], e)
+            continue
+        hand = held.pop(prop.id, None)
+        if hand is None:
+            continue
+        skeleton, posed = _hand_frame(ev, hand.character, e.time_s)
+        let_go = site_transform(skeleton, posed, hand.site).compose(hand.offset)
+        if e.animation in SET_DOWN:
+            others = {k: (props[k], v) for k, v in lying.items() if k not in held}
+            let_go = resting_place(prop, let_go, others)
+        lying[prop.id] = let_go
     out = {}
-    events = prop_events(ev)
-    for prop in ev.project.props:
-        where = _rest(prop)
-        held: HeldProp | None = None
-        for e in (e for e in events if e.prop_id == prop.id and e.time_s <= t):
-            if e.action == "attach":
-                held = _held(ev, prop, where, e)
-            elif held is not None:
-                skeleton, posed = _hand_frame(ev, held.character, e.time_s)
-                where = site_transform(skeleton, posed, held.site).compose(held.offset)
-                held = None
-        if held is not None:
-            skeleton, posed = _hand_frame(ev, held.character, t)
-            where = held.transforms(skeleton, posed)
-        out[prop.id] = where
+    for ident, where in lying.items():
+        hand = held.get(ident)
+        if hand is not None:
+            skeleton, posed = _hand_frame(ev, hand.character, t)
+            where = hand.transforms(skeleton, posed)
+        out[ident] = where
     return out

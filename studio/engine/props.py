@@ -20,7 +20,9 @@ studio/data/props.json holds one entry per kind of prop:
   x_back, where its drawer opens to (the paper's Fig. 10).
 
 Everything is in the prop's own frame: Y up, front = +Z, +X the prop's left (as a figure's),
-origin on the floor under its centre. ``hypernyms`` maps kinds the catalogue lacks ("glass")
+origin on the floor under its centre. A prop's `top_surface` is the flat top of the box or
+cylinder its x_on lies on (a table's top, a chair's seat): where a prop put on it comes to rest.
+``hypernyms`` maps kinds the catalogue lacks ("glass")
 to kinds it has ("cup"), as the paper uses WordNet's hypernymy to reuse a cup's grasp for a mug.
 """
 
@@ -151,6 +153,72 @@ class PropEntry:
     @property
     def height_m(self) -> float:
         return float(self.bounds_m()[1][1])
+
+    @property
+    def base_radius_m(self) -> float:
+        """How far the geometry reaches out from the origin horizontally, along X or Z (m)."""
+        low, high = self.bounds_m()
+        return float(max(-low[0], -low[2], high[0], high[2], 0.0))
+
+    def top_surface(self) -> TopSurface | None:
+        """The flat top at x_on that other props can be set on; None without one (a ball)."""
+        on = self.space_sites.get("x_on")
+        if on is None:
+            return None
+        tops = [
+            p
+            for p in self.geometry
+            if p.shape in ("box", "cylinder")
+            and abs(p.offset_m[1] + p.size_m[1] / 2 - on[1]) < 5e-3
+            and abs(on[0] - p.offset_m[0]) <= p.size_m[0] / 2
+            and abs(on[2] - p.offset_m[2]) <= p.size_m[2] / 2
+        ]
+        if not tops:
+            return None
+        top = max(tops, key=lambda p: p.size_m[0] * p.size_m[2])
+        return TopSurface(
+            on[1],
+            top.shape,
+            (top.offset_m[0], top.offset_m[2]),
+            (top.size_m[0] / 2, top.size_m[2] / 2),
+        )
+
+
+class TopSurface(NamedTuple):
+    """The flat top of a prop, in its own frame: `height_m` above its origin, centred at
+    `centre_m` (x, z) with half extents `half_m` (x, z) m; a cylinder's top is the disc the
+    half extents span."""
+
+    height_m: float
+    shape: str
+    centre_m: tuple[float, float]
+    half_m: tuple[float, float]
+
+    def _offset(self, point_m: ArrayLike) -> Float:
+        p = np.asarray(point_m, np.float64)
+        return np.array([p[0] - self.centre_m[0], p[-1] - self.centre_m[1]])
+
+    def covers(self, point_m: ArrayLike, margin_m: float = 0.0) -> bool:
+        """Whether a point ((x, z), or (x, y, z): its height ignored) lies over the top, or
+        within `margin_m` of its edge."""
+        d = self._offset(point_m)
+        half = np.asarray(self.half_m)
+        if self.shape == "cylinder":
+            return bool(np.hypot(*(d / half)) <= 1.0 + margin_m / float(half.min()))
+        return bool(np.all(np.abs(d) <= half + margin_m))
+
+    def clamp(self, point_m: ArrayLike, inset_m: float = 0.0) -> tuple[float, float]:
+        """The point (x, z) nearest `point_m` that stays `inset_m` inside the top's edge (its
+        centre where the top is smaller than that)."""
+        d = self._offset(point_m)
+        room = np.maximum(np.asarray(self.half_m) - inset_m, 0.0)
+        if self.shape == "cylinder":
+            scale = np.hypot(*(d / np.maximum(room, 1e-9)))
+            d = d / scale if scale > 1.0 else d
+            d = np.where(room > 0.0, d, 0.0)
+        else:
+            d = np.clip(d, -room, room)
+        return (float(self.centre_m[0] + d[0]), float(self.centre_m[1] + d[1]))
 
 
 class Resolution(NamedTuple):

@@ -27,6 +27,7 @@ NAMES = [
     "scratch_head",
     "pick_up",
     "put_down",
+    "put_on",
     "give",
     "push",
     "pull",

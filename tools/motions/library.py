@@ -8,7 +8,7 @@ from collections.abc import Callable
 from .gestures import clap, knock, point, scratch_head, wave
 from .head import look_around, nod, shake_head
 from .locomotion import jump, kick, run, walk
-from .manipulation import drink, give, hammer, pick_up, pull, push, put_down, throw
+from .manipulation import drink, give, hammer, pick_up, pull, push, put_down, put_on, throw
 from .postures import bow, lie_down, sit_down, sleep, stand, stand_up
 from .rig import OUT, ROOT
 from .spec import Spec
@@ -30,6 +30,7 @@ ALL: list[Callable[[], Spec]] = [
     scratch_head,
     pick_up,
     put_down,
+    put_on,
     give,
     push,
     pull,

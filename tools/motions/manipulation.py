@@ -1,11 +1,21 @@
-"""Motions that handle objects: drink, hammer, pick_up, put_down, give, push, pull and throw."""
+"""Motions that handle objects: drink, hammer, pick_up, put_down, put_on, give, push, pull and
+throw."""
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from studio.engine.motion_json import motion_from_json
+from studio.engine.prop_motion import GRASP_EVENTS
+from studio.engine.sites import site_position
+
 from .poses import arm_keys, fist, legs, right_hand
-from .rig import ARM2, BODY, L_ARM, REST, SPINE, Pose
+from .rig import ARM2, BODY, L_ARM, REST, SK, SPINE, Float, Pose
 from .solve import crouch_target, planted, reach
 from .spec import Spec
+from .write import build
 
 MOUTH = (-0.04, 1.47, 0.17)
 
@@ -114,6 +124,92 @@ def pick_up() -> Spec:
 
 def put_down() -> Spec:
     return _floor_reach("put_down", False)
+
+
+SURFACE_REACH = (-0.16, 0.80, 0.50)
+"""Where put_on's right grip site lets go (m, from the ground point it started on, +Z ahead): a
+cup's handle on a table top 0.75 m high, 0.15 m beyond the near edge of a table stood at from its
+x_front (studio/data/props.json)."""
+SURFACE_S = 2.4
+SURFACE_RELEASE_S = GRASP_EVENTS["put_on"][1] * SURFACE_S
+"""When put_on opens its hand: where the engine lets the prop go (1.35 s)."""
+
+
+def _grip_site(spec: Spec, t: float) -> Float:
+    """Where the right grip site is at `t` as the engine plays the built motion (root included)."""
+    doc = build(spec)
+    motion = motion_from_json(doc, spec.name)
+    rotations, translation = motion.sample(np.array([t]))
+    local = SK.rest_rotations((1,))
+    local[:, [SK.index(j) for j in motion.joints]] = rotations
+    start = motion.sample(np.zeros(1))[1]
+    root = None if translation is None or start is None else translation - start
+    posed = SK.global_transforms(local, root)
+    site: Float = site_position(SK, posed, "r_metacarpal_pha2_pt")[0]
+    return site
+
+
+def _site_reach(make: Callable[[Sequence[float]], Spec], goal: Sequence[float], t: float) -> Spec:
+    """The spec `make` builds for the wrist target that puts the grip site on `goal` at `t`.
+
+    The arm is solved for the wrist centre; the hand beyond it and the planted root shift the
+    site, so the target is corrected by what the played motion misses (a few passes).
+    """
+    aim = np.asarray(goal, float)
+    target = aim.copy()
+    spec = make(tuple(target))
+    for _ in range(5):
+        miss = aim - _grip_site(spec, t)
+        if np.linalg.norm(miss) < 2e-3:
+            break
+        target = target + miss
+        spec = make(tuple(np.round(target, 4)))
+    return spec
+
+
+def _surface_reach(target: Sequence[float]) -> Spec:
+    """Leans from the hips over a table-high surface and reaches the right hand to `target`."""
+    low = {
+        **legs(-10, 15, 20),
+        "HumanoidRoot": (20, 0, 0),
+        "sacroiliac": (-20, 0, 0),
+        "skullbase": (-10, 0, 0),
+        "l_shoulder": (-15, 0, 10),
+        "l_elbow": (-20, 0, 0),
+    }
+    upright = {"HumanoidRoot": (0, 0, 0), "sacroiliac": (0, 0, 0)}
+    stand_p = {**legs(0, 0, 0), **upright, "skullbase": (0, 0, 0), **REST}
+    carry = (-0.18, 0.95, 0.28)
+    open_h, grip = right_hand(0.1), right_hand(0.6)
+    arm = reach(dict(low), "r", crouch_target(low, target))
+    arm = {k: v for k, v in arm.items() if k.startswith("r_")}
+    carry_p = reach({}, "r", carry, twist=10)
+    keys = [
+        (0.0, {**stand_p, **carry_p, **grip}),
+        (1.0, {**low, **arm}),
+        (1.15, grip),
+        (SURFACE_RELEASE_S, {**low, **arm, **open_h}),
+        (SURFACE_S, {**stand_p, **REST}),
+    ]
+    return planted(
+        Spec(
+            "put_on",
+            "manipulation",
+            SURFACE_S,
+            "once",
+            repeatable=True,
+            description=(
+                "Leans over a table-high surface in front, sets down what the right hand holds"
+                " on it, straightens up."
+            ),
+            at2=[*BODY],
+            at1=list(grip),
+        ).keys(keys)
+    )
+
+
+def put_on() -> Spec:
+    return _site_reach(_surface_reach, SURFACE_REACH, SURFACE_RELEASE_S)
 
 
 def give() -> Spec:
