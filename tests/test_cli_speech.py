@@ -95,3 +95,21 @@ def test_speak_lip_syncs_every_line_of_every_speaker(tmp_path: Path) -> None:
     first = out.read_bytes()
     assert studio("speak", str(out)).returncode == 0  # speaking again replaces, never loses
     assert out.read_bytes() == first
+
+
+def test_a_line_spoken_shorter_leaves_none_of_its_old_mouth_shapes(tmp_path: Path) -> None:
+    out = tmp_path / "talk.eml"
+    long_line = "Good morning, John! How are you today, my dear old friend?"
+    assert studio("compose", f'Mary said "{long_line}"', "-o", str(out)).returncode == 0
+    assert studio("speak", str(out)).returncode == 0
+    tracks, _ = _tracks(out)
+    (line,) = tracks["mary/speech"]["clips"]
+    old_end = line["end"]
+    text = out.read_text("utf-8").replace(long_line, "Hi.")
+    out.write_text(text, "utf-8")
+    assert studio("speak", str(out)).returncode == 0
+    tracks, _ = _tracks(out)
+    (line,) = tracks["mary/speech"]["clips"]
+    keys = tracks["mary/viseme"]["keys"]
+    assert line["end"] < old_end - 1.0  # the line is now much shorter
+    assert keys and max(k["time"] for k in keys) <= line["end"] + 1e-6

@@ -246,9 +246,27 @@ def speak_into(
         span = schedule.clip_ranges.get(clip_id)
         if span is not None and synth.timing.phonemes:
             lipsync_commands(
-                project, clip_id, synth.timing, span.start_s, origin_s=schedule.origin_s
+                project,
+                clip_id,
+                synth.timing,
+                span.start_s,
+                origin_s=schedule.origin_s,
+                clear_until_s=_next_line_start(project, schedule, clip_id),
             ).do(project)
     return Spoken(written, kept)
+
+
+def _next_line_start(project: Project, schedule: Schedule, clip_id: str) -> float:
+    """Where the speaker's next line starts (project seconds), or the end of time: the old
+    keys of a line reach at most that far."""
+    track, _ = project.find_clip(clip_id)
+    start = schedule.clip_ranges[clip_id].start_s
+    later = [
+        r.start_s
+        for c in track.clips
+        if (r := schedule.clip_ranges.get(c.id)) is not None and r.start_s > start + 1e-9
+    ]
+    return min(later, default=float("inf"))
 
 
 def _clear_moved_lines(project: Project, before: Schedule, moved: tuple[str, ...]) -> None:

@@ -55,6 +55,7 @@ def lipsync_commands(
     viseme_set: VisemeSet | str | None = None,
     model: CoarticulationModel = DEFAULT_MODEL,
     origin_s: float = 0.0,
+    clear_until_s: float | None = None,
 ) -> Macro:
     """The edit that lip-syncs clip `speech_clip_id`, spoken with `timing` from
     `schedule_start_s` (project seconds, as the schedule's `clip_ranges` gives them).
@@ -62,12 +63,17 @@ def lipsync_commands(
     `origin_s` is the schedule's origin: keys are written in document time, which is project
     time plus the origin (0 unless something starts before 0). `viseme_set` defaults to the
     project's; it must fit the project's set, since the track only takes those visemes.
-    Nothing changes until the returned Macro is done.
+    The line's old keys go first: those within its span, or up to `clear_until_s` (project
+    seconds; the start of the speaker's next line) when given, so a line spoken shorter than
+    before leaves none of its old mouth shapes behind. Nothing changes until the returned
+    Macro is done.
     """
     track = viseme_track_of(project, speech_clip_id)
     table = _table_for(project, viseme_set)
     start_doc_s = schedule_start_s + origin_s
     span = speech_span(timing, start_doc_s)
+    if clear_until_s is not None and clear_until_s + origin_s > span.end_s:
+        span = TimeRange(span.start_s, clear_until_s + origin_s - span.start_s)
     stale = [
         i
         for i, key in enumerate(track.keys)
