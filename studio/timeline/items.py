@@ -216,11 +216,14 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         rect_w = np.where(marks, 1.0, w)
         colours = self.colours
         edge = cosmetic_pen(colours.edge)
+        # Clips that overlap in time (the three lights) are stacked in rows of the block.
+        h = h / self.content.levels
+        ys = y0 + self.content.level_arr[lo:hi] * h
         for mask, fill in ((plain, colours.block), (chosen, colours.chosen)):
             if mask.any():
                 p.setPen(edge)
                 p.setBrush(QBrush(fill))
-                draw_rects(p, x0[mask], rect_w[mask], y0, h)
+                draw_rects(p, x0[mask], rect_w[mask], ys[mask], h)
         if red.any():
             # A 1 px outline over a red wash: Qt's raster engine draws 2 px outlines on a slow
             # path (about 4 µs a rectangle), which a conflict-heavy project cannot afford.
@@ -228,7 +231,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             wash.setAlpha(70)
             p.setPen(cosmetic_pen(CONFLICT, 1.0))
             p.setBrush(QBrush(wash))
-            draw_rects(p, x0[red], w[red], y0, h)
+            draw_rects(p, x0[red], w[red], ys[red], h)
         wide_at = np.flatnonzero(wide & ((w >= TEXT_MIN_PX) | self.content.fancy[lo:hi]))
         if not len(wide_at):
             return
@@ -237,6 +240,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         ratio = pixel_ratio(p) or 1.0
         for j in wide_at.tolist():
             s = self.content.spans[lo + j]
+            y0 = float(ys[j])
             rect = QRectF(float(x0[j]), y0, float(w[j]), h)
             if s.loops > 1:
                 self._paint_loops(p, s, rect.left(), rect.right(), y0, h)
@@ -316,9 +320,16 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             p.drawText(QPointF(px.x(first[0]) + 4, px.y(base - first[1] * LANE_FILL) - 2), name)
 
     # -- interaction (pyqtgraph events) ------------------------------------------------
-    def span_at(self, x_s: float, pixel_s: float) -> tuple[ClipSpan | None, str]:
-        """The clip under time `x_s` and which part of it: its start or end edge, or the body."""
-        s = self.content.at(x_s, pixel_s * EDGE_PX)
+    def span_at(
+        self, x_s: float, pixel_s: float, y: float | None = None
+    ) -> tuple[ClipSpan | None, str]:
+        """The clip under time `x_s` (and height `y`, in rows, on a lane of stacked clips) and
+        which part of it: its start or end edge, or the body."""
+        level = None
+        if y is not None and self.content.levels > 1:
+            inside = (y - self.row - (1 - LANE_FILL) / 2) / LANE_FILL
+            level = min(self.content.levels - 1, max(0, int(inside * self.content.levels)))
+        s = self.content.at(x_s, pixel_s * EDGE_PX, level)
         if s is None:
             return None, ""
         if (s.end_s - s.start_s) / pixel_s > 3 * EDGE_PX:
@@ -350,7 +361,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
     def mouseClickEvent(self, ev: Any) -> None:
         if ev.button() != Qt.MouseButton.LeftButton:
             return
-        s, _ = self.span_at(ev.pos().x(), self._pixel_s())
+        s, _ = self.span_at(ev.pos().x(), self._pixel_s(), ev.pos().y())
         ev.accept()
         if s is None:
             self.sigEmptyClicked.emit()
@@ -366,7 +377,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             self._drag_start_x = down.x()
             mods = Qt.KeyboardModifier(ev.modifiers())
             key = self.key_at(down.x(), down.y(), self._pixel_s(), self._pixel_y())
-            s, part = self.span_at(down.x(), self._pixel_s())
+            s, part = self.span_at(down.x(), self._pixel_s(), down.y())
             if key is not None:
                 self._drag_mode, self._key_moved, self._drag_key = "key", (False, False), key
                 self.sigKeyDragStarted.emit(self, key.index)
@@ -408,7 +419,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             self.setToolTip(f"{key.name} {key.weight:.2f} at {key.t:.3f} s: drag to move it")
             self.setCursor(Qt.CursorShape.SizeAllCursor)
             return
-        s, part = self.span_at(ev.pos().x(), self._pixel_s())
+        s, part = self.span_at(ev.pos().x(), self._pixel_s(), ev.pos().y())
         if s is None:
             self.setToolTip("")
             self.setCursor(Qt.CursorShape.ArrowCursor)

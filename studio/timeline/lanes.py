@@ -95,9 +95,16 @@ class LaneContent:
     fancy: np.ndarray = field(
         default_factory=lambda: np.empty(0, dtype=bool), compare=False, repr=False
     )
+    level_arr: np.ndarray = field(
+        default_factory=lambda: np.empty(0, dtype=np.int64), compare=False, repr=False
+    )
+    """The row within the lane each span is drawn on: clips that overlap in time (the key,
+    fill and back lights) are stacked, at most MAX_LEVELS high."""
+    levels: int = 1
 
     def set_spans(self, spans: Iterable[ClipSpan]) -> None:
         self.spans = sorted(spans, key=lambda s: s.start_s)
+        self.level_arr, self.levels = _stack(self.spans)
         self.starts = [s.start_s for s in self.spans]
         self.start_arr = np.array(self.starts, dtype=np.float64)
         self.end_arr = np.array([s.end_s for s in self.spans], dtype=np.float64)
@@ -113,13 +120,44 @@ class LaneContent:
         lo = bisect.bisect_left(self.max_end, t0, 0, hi)
         return range(lo, hi)
 
-    def at(self, t: float, tolerance_s: float = 0.0) -> ClipSpan | None:
-        """The top-most (latest-starting) span under time `t`."""
+    def at(self, t: float, tolerance_s: float = 0.0, level: int | None = None) -> ClipSpan | None:
+        """The top-most (latest-starting) span under time `t` (on row `level` of a stacked
+        lane, when given)."""
         for i in reversed(self.visible(t - tolerance_s, t + tolerance_s)):
             s = self.spans[i]
+            if level is not None and self.levels > 1 and int(self.level_arr[i]) != level:
+                continue
             if s.start_s - tolerance_s <= t <= s.end_s + tolerance_s:
                 return s
         return None
+
+
+MAX_LEVELS = 3
+"""Overlapping clips stack at most this many rows high in one lane (then they share rows)."""
+
+
+def _stack(spans: list[ClipSpan]) -> tuple[np.ndarray, int]:
+    """Each span's row (sorted by start: the first row free when it starts), and the rows used."""
+    levels = np.zeros(len(spans), dtype=np.int64)
+    if len(spans) < 2:
+        return levels, 1
+    ends = np.array([s.end_s for s in spans])
+    starts = np.array([s.start_s for s in spans])
+    if not (starts[1:] < np.maximum.accumulate(ends)[:-1] - 1e-9).any():
+        return levels, 1  # nothing overlaps: one row (the common case, without a Python loop)
+    row_ends: list[float] = []
+    for i, s in enumerate(spans):
+        free = [r for r, end in enumerate(row_ends) if end <= s.start_s + 1e-9]
+        if free:
+            row = free[0]
+        elif len(row_ends) < MAX_LEVELS:
+            row_ends.append(0.0)
+            row = len(row_ends) - 1
+        else:
+            row = min(range(len(row_ends)), key=row_ends.__getitem__)
+        row_ends[row] = max(row_ends[row], s.end_s)
+        levels[i] = row
+    return levels, len(row_ends)
 
 
 def character_name(project: Project, character_id: str) -> str:

@@ -131,11 +131,14 @@ def mark_columns(x0: np.ndarray, narrow: np.ndarray) -> np.ndarray:
     return at[out]
 
 
-def draw_rects(p: QPainter, x: np.ndarray, w: np.ndarray, y0: float, h: float) -> None:
-    """One drawRects call for rectangles (x[i], y0, w[i], h), laid out straight into the
-    QRectF array Qt reads (no Python object per rectangle)."""
+def draw_rects(p: QPainter, x: np.ndarray, w: np.ndarray, y0: float | np.ndarray, h: float) -> None:
+    """One drawRects call for rectangles (x[i], y0 (or y0[i]), w[i], h), laid out straight
+    into the QRectF array Qt reads (no Python object per rectangle)."""
     if _RECTS is None:
-        p.drawRects([QRectF(a, y0, b, h) for a, b in zip(x.tolist(), w.tolist(), strict=True)])
+        ys = np.broadcast_to(np.asarray(y0, dtype=np.float64), x.shape).tolist()
+        p.drawRects(
+            [QRectF(a, y, b, h) for a, y, b in zip(x.tolist(), ys, w.tolist(), strict=True)]
+        )
         return
     _RECTS.resize(len(x))
     out = _RECTS.ndarray()
