@@ -18,7 +18,7 @@ import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import QImage, QMouseEvent, QPixmap, QSurfaceFormat, QWheelEvent
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
-from PySide6.QtWidgets import QLabel, QStackedWidget, QWidget
+from PySide6.QtWidgets import QLabel, QSizePolicy, QStackedWidget, QWidget
 
 from studio.preview.camera import CameraView, orbit_camera
 from studio.preview.renderer import BACKGROUND, Renderer, offscreen_renderer
@@ -231,6 +231,9 @@ class PreviewView(QStackedWidget):
         self.image.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.image.setToolTip("The scene at the playhead")
         self.image.setWordWrap(True)
+        # The picture may be cropped rather than hold the dock (and the window) at its size.
+        self.image.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Ignored)
+        self.image.setMinimumSize(160, 120)
         self.addWidget(self.image)
         self.gl: GLPreview | None = None
         self._renderer: Renderer | None = None

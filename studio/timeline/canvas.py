@@ -39,7 +39,7 @@ from studio.timeline.waveform import WaveformEnvelope, WaveformStore
 if TYPE_CHECKING:
     from studio.speech.project_speech import ProjectSpeech
 
-MIN_VISIBLE_LANES = 16
+MIN_VISIBLE_LANES = 10
 """The timeline keeps at least this many lanes readable before it scrolls or zooms."""
 _PALETTE_EVENTS = (QEvent.Type.PaletteChange, QEvent.Type.ApplicationPaletteChange)
 

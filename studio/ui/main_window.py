@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QProgressBar,
     QPushButton,
+    QScrollArea,
     QUndoView,
     QWidget,
 )
@@ -59,6 +60,17 @@ def status_text(project: Project, schedule: Schedule) -> str:
         f"{plural(len(project.characters), 'character')}, {plural(n_clips, 'clip')},"
         f" {schedule.duration_s:.2f} s"
     )
+
+
+def scrolled(panel: QWidget) -> QScrollArea:
+    """`panel` in a scroll area, so its dock can be made smaller than the panel's controls
+    (the window then fits a laptop's screen) and scrolls instead."""
+    area = QScrollArea()
+    area.setWidget(panel)
+    area.setWidgetResizable(True)
+    area.setFrameShape(QScrollArea.Shape.NoFrame)
+    area.setToolTip(panel.toolTip())
+    return area
 
 
 class MainWindow(WindowDialogs, FileActions, QMainWindow):
@@ -137,8 +149,10 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self._dock("library", "Library", self.library, area.LeftDockWidgetArea)
         project_dock = self._dock("project", "Project", self.tree, area.LeftDockWidgetArea)
         self._dock("preview", "Preview", self.preview, area.RightDockWidgetArea)
-        face = self._dock("faceSliders", "Face", self.face, area.RightDockWidgetArea)
-        director = self._dock("director", "Director", self.director, area.RightDockWidgetArea)
+        face = self._dock("faceSliders", "Face", scrolled(self.face), area.RightDockWidgetArea)
+        director = self._dock(
+            "director", "Director", scrolled(self.director), area.RightDockWidgetArea
+        )
         self._dock("timeline", "Timeline", self.timeline, area.BottomDockWidgetArea)
         reg = self._dock(
             "registrationTable", "Registration", self.registration, area.BottomDockWidgetArea
@@ -151,6 +165,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
             [self.docks["composer"], self.docks["timeline"]], [90, 420], Qt.Orientation.Vertical
         )
         self.resizeDocks([self.docks["library"], face], [300, 380], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.docks["preview"], face], [380, 240], Qt.Orientation.Vertical)
         self.docks["timeline"].raise_()
         face.raise_()
         self.library.raise_()

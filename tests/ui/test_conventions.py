@@ -124,3 +124,9 @@ def test_view_switches_collapse_lanes_and_hide_waveforms(window: MainWindow) -> 
     assert window.timeline.show_waveforms
     window.waveform_action.setChecked(False)
     assert not window.timeline.show_waveforms
+
+
+def test_the_window_fits_a_laptop_screen(window: MainWindow) -> None:
+    """No panel holds the window taller than a 1366×768 screen's work area (they scroll)."""
+    hint = window.minimumSizeHint()
+    assert hint.height() <= 768 and hint.width() <= 1366, hint
