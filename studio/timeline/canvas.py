@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush
+from PySide6.QtGui import QBrush, QWheelEvent
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
 from studio.edit import Command
@@ -109,6 +109,7 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         self.rebuild()
         self.zoom_to_fit()
         self._built = True
+        self.view_box.sigResized.connect(lambda _box: self.fit_rows())
 
     # -- the theme --------------------------------------------------------------------
     def changeEvent(self, ev: QEvent) -> None:
@@ -187,10 +188,44 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         self.lane_axis.picture = None
         self.lane_axis.update()
         self.view_box.setLimits(yMin=0, yMax=max(1, len(lanes)))
-        self.view_box.setYRange(0, max(1, len(lanes)), padding=0)
-        # Lanes stay readable: at least a text line each (up to a screenful of them).
-        line = self.fontMetrics().height() + 4
+        self._top_row = 0.0
+        self.fit_rows()
+        # A few lanes always show; the rest scroll (Shift+wheel).
+        line = self._row_px()
         self.setMinimumHeight(min(len(lanes), MIN_VISIBLE_LANES) * line + 3 * line)
+
+    def _row_px(self) -> int:
+        """The least height of a lane: a line of its label's text."""
+        return int(self.fontMetrics().height()) + 4
+
+    def rows_shown(self) -> float:
+        """How many lanes fit the view at their least height (all of them if they fit)."""
+        height = self.view_box.height() if self.view_box is not None else 0.0
+        fit = max(1.0, height / self._row_px()) if height > 0 else float(len(self.lanes))
+        return float(min(max(1, len(self.lanes)), fit))
+
+    def fit_rows(self) -> None:
+        """Show every lane if they fit, else as many as fit at a readable height from the top
+        row scrolled to."""
+        count = max(1, len(self.lanes))
+        shown = self.rows_shown()
+        top = min(max(0.0, getattr(self, "_top_row", 0.0)), count - shown)
+        self._top_row = top
+        self.view_box.setYRange(top, top + shown, padding=0)
+
+    def scroll_rows(self, rows: float) -> None:
+        """Scroll the lanes by `rows` (down when positive), within the first and last."""
+        self._top_row = getattr(self, "_top_row", 0.0) + rows
+        self.fit_rows()
+
+    def wheelEvent(self, ev: QWheelEvent) -> None:
+        """Shift+wheel scrolls the lanes; the wheel alone zooms time, as before."""
+        if ev.modifiers() & Qt.KeyboardModifier.ShiftModifier:
+            notches = (ev.angleDelta().y() or ev.angleDelta().x()) / 120.0
+            self.scroll_rows(-3.0 * notches)
+            ev.accept()
+            return
+        super().wheelEvent(ev)
 
     def _connect_lane(self, item: LaneItem) -> None:
         """Listen to a new lane's clicks (the editing view adds its drags)."""

@@ -39,6 +39,7 @@ HELP = (
         "trim it; Shift+drag (or any drag of a looping clip's end) changes the loop count",
     ),
     ("wheel, drag empty space", "zoom, pan the timeline"),
+    ("Shift+wheel", "scroll the lanes (when they do not all fit)"),
     (
         "Shift+drag empty space",
         "rubber band: selects every clip whose block it touches; Ctrl+Shift+drag adds them to"
