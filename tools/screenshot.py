@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 SENTENCE = 'John waved while he walked to the door. Mary said "Hello John!" happily.'
-WINDOW_SIZE = (1440, 900)
+WINDOW_SIZE = (1440, 1080)
 
 os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
 
@@ -57,8 +57,9 @@ def shoot(scene: Path, out: Path, at_s: float) -> None:
     def arrange() -> None:
         vertical, docks = Qt.Orientation.Vertical, window.docks
         window.docks["director"].raise_()
-        window.resizeDocks([docks["preview"], docks["director"]], [430, 330], vertical)
-        window.resizeDocks([docks["composer"], docks["timeline"]], [70, 560], vertical)
+        window.resizeDocks([docks["composer"]], [70], vertical)
+        window.resizeDocks([docks["timeline"]], [600], vertical)
+        window.resizeDocks([docks["preview"], docks["director"]], [300, 130], vertical)
         QTimer.singleShot(1200, grab)
 
     def grab() -> None:

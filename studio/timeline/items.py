@@ -236,6 +236,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         if not len(wide_at):
             return
         text_pen = cosmetic_pen(colours.text)
+        text_h = 0.8 * QFontMetricsF(p.font()).height()  # a stacked row too thin for a name: none
         seen = (px.x(t0), px.x(t1))
         ratio = pixel_ratio(p) or 1.0
         for j in wide_at.tolist():
@@ -250,7 +251,7 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
                 paint_waveform(p, s.waveform, rect.left(), px.sx, span, (y0, h), wave, ratio)
             if s.words:
                 self._paint_words(p, px, s, y0, h, text_pen)
-            elif rect.width() >= TEXT_MIN_PX:
+            elif rect.width() >= TEXT_MIN_PX and h >= text_h:
                 p.setPen(text_pen)
                 label = s.name if s.loops == 1 else f"{s.name} ×{s.loops}"
                 p.drawText(rect.adjusted(3, 0, -2, 0), Qt.AlignmentFlag.AlignVCenter, label)
