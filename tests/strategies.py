@@ -157,6 +157,7 @@ def projects(draw: st.DrawFn) -> Project:
                 draw(st.sampled_from(PropClass)),
                 draw(st.sampled_from(["", "Mug"])),
                 pos,
+                draw(st.one_of(st.just(0.0), st.floats(-360, 360))),
             )
         )
     time_ids: list[str] = []

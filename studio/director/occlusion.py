@@ -1,16 +1,17 @@
 """Line of sight for the director's cameras: whether a prop or another character stands between
 a camera and the figure it films while the shot plays, and the nearest clear place to film from.
 
-Occluders are boxes: each primitive of a big or stage prop at its place (small props are
-handled, so they move with a hand, and are too small to hide a figure), and one box per other
-character around its rest joint centres, placed with its position, heading and scale. The
-filmed figure is seen at its head and chest (the skullbase and vt6 joint centres at rest). A
-shot's camera follows its target's walk, so the sight lines are checked at times sampled over
-the shot (every `SAMPLE_STEP_S`), with every figure where its walk has taken it. When one is
-blocked the camera turns around the target (`TURN_STEPS_DEG`, left before right, keeping its
-distance and height), else rises over it (`RAISE_STEPS_DEG`, keeping its distance), and takes
-the first clear place. With none clear all the time, it takes the one hidden the least, if
-that is at most half as long as from the framing; else it stays. `CameraMove.note` says which.
+Occluders are boxes: each primitive of a big or stage prop at its place, turned with its
+heading (small props are handled, so they move with a hand, and are too small to hide a
+figure), and one box per other character around its rest joint centres, placed with its
+position, heading and scale. The filmed figure is seen at its head and chest (the skullbase
+and vt6 joint centres at rest). A shot's camera follows its target's walk, so the sight lines
+are checked at times sampled over the shot (every `SAMPLE_STEP_S`), with every figure where its
+walk has taken it. When one is blocked the camera turns around the target (`TURN_STEPS_DEG`,
+left before right, keeping its distance and height), else rises over it (`RAISE_STEPS_DEG`,
+keeping its distance), and takes the first clear place. With none clear all the time, it
+takes the one hidden the least, if that is at most half as long as from the framing; else it
+stays. `CameraMove.note` says which.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import builtin_library
-from studio.engine.props import UnknownPropError, catalogue
+from studio.engine.props import UnknownPropError, catalogue, rest_transform
 from studio.engine.sites import body_sites
 from studio.model.content import AnimationContent
 from studio.model.kinds import PropClass
@@ -166,8 +167,9 @@ def _figure_box(character: Character) -> tuple[Float, Float, Float]:
     return placed_points(character, 0.5 * (lo + hi)), 0.5 * (hi - lo), axes
 
 
-def _prop_boxes(project: Project) -> list[tuple[str, Float, Float]]:
-    """(name, centre, half extents) of each primitive of the big and stage props, at rest."""
+def _prop_boxes(project: Project) -> list[tuple[str, Float, Float, Float]]:
+    """(name, centre, half extents, axes (3, 3)) of each primitive of the big and stage props,
+    at rest: placed at the prop's position and turned with its heading."""
     known = catalogue()
     out = []
     for prop in project.props:
@@ -178,12 +180,13 @@ def _prop_boxes(project: Project) -> list[tuple[str, Float, Float]]:
         if entry.prop_class is PropClass.SMALL:
             continue
         name = f"the {prop.name or prop.kind}"
+        place = rest_transform(prop)
+        axes = quat.to_matrix(place.rotation)
         for p in entry.geometry:
             size = np.array(p.size_m)
             if p.shape == "sphere":
                 size = np.full(3, size[0])
-            centre = np.asarray(prop.position, np.float64) + np.array(p.offset_m)
-            out.append((name, centre, 0.5 * size))
+            out.append((name, place.apply(p.offset_m), 0.5 * size, axes))
     return out
 
 
@@ -284,10 +287,10 @@ class Surroundings:
         return self._sights[key]
 
     def _around(self, target_id: str, times: Float) -> Sight:
-        names = [n for n, _, _ in self._props]
-        half = [h for _, _, h in self._props]
-        axes = [np.identity(3)] * len(self._props)
-        centres = [np.broadcast_to(c, (len(times), 3)) for _, c, _ in self._props]
+        names = [n for n, _, _, _ in self._props]
+        half = [h for _, _, h, _ in self._props]
+        axes = [a for _, _, _, a in self._props]
+        centres = [np.broadcast_to(c, (len(times), 3)) for _, c, _, _ in self._props]
         for c in self.project.characters:
             if c.id == target_id:
                 continue

@@ -24,7 +24,7 @@ from studio.model.project import Character, Project, Prop, Relation, Track, char
 T = TypeVar("T", Character, Prop)
 
 CHARACTER_FIELDS = ("name", "loa", "scale", "position", "heading_deg", "voice", "rate_wpm", "pitch")
-PROP_FIELDS = ("kind", "prop_class", "name", "position")
+PROP_FIELDS = ("kind", "prop_class", "name", "position", "heading_deg")
 SCALE_RANGE = (0.2, 5.0)
 """The scales the EML reader accepts (a fifth to five times the reference figure)."""
 
@@ -58,6 +58,7 @@ def check_prop(prop: Prop) -> None:
     if not isinstance(prop.name, str):
         raise ValueError(f"a prop's name is text, not {prop.name!r}")
     check_position(prop.position)
+    check_range(prop.heading_deg, "heading_deg", -360.0, 360.0)
 
 
 class AddCharacter(Command):
@@ -202,7 +203,7 @@ class RemoveProp(Command):
 
 
 class SetPropField(Command):
-    """Sets a prop's `kind`, `prop_class`, `name` or `position`."""
+    """Sets a prop's `kind`, `prop_class`, `name`, `position` or `heading_deg` (-360 to 360)."""
 
     def __init__(self, prop_id: str, field: str, value: Any) -> None:
         self.prop_id, self.field, self.value = prop_id, field, value

@@ -20,8 +20,9 @@ studio/data/props.json holds one entry per kind of prop:
   x_back, where its drawer opens to (the paper's Fig. 10).
 
 Everything is in the prop's own frame: Y up, front = +Z, +X the prop's left (as a figure's),
-origin on the floor under its centre. A prop's `top_surface` is the flat top of the box or
-cylinder its x_on lies on (a table's top, a chair's seat): where a prop put on it comes to rest.
+origin on the floor under its centre; `rest_transform` places that frame in the world, turned
+by the prop's `heading_deg`. A prop's `top_surface` is the flat top of the box or cylinder its
+x_on lies on (a table's top, a chair's seat): where a prop put on it comes to rest.
 ``hypernyms`` maps kinds the catalogue lacks ("glass")
 to kinds it has ("cup"), as the paper uses WordNet's hypernymy to reuse a cup's grasp for a mug.
 """
@@ -344,9 +345,33 @@ class Placement(NamedTuple):
     transform: RigidTransform
 
     def moved(self, prop: Prop) -> Prop:
-        """A copy of `prop` at this (single-frame) placement's position."""
+        """A copy of `prop` at this (single-frame) placement's position and heading."""
         x, y, z = (float(v) for v in np.reshape(self.transform.translation, (-1, 3))[0])
-        return replace(prop, position=(x, y, z))
+        heading = heading_deg_of(np.reshape(self.transform.rotation, (-1, 4))[0])
+        return replace(prop, position=(x, y, z), heading_deg=heading)
+
+
+def heading_deg_of(rotation: ArrayLike) -> float:
+    """The turn about +Y of a rotation (4,), in degrees from +Z, -180 to 180: where it takes
+    the front (+Z)."""
+    front = quat.rotate(np.asarray(rotation, np.float64), np.array([0.0, 0.0, 1.0]))
+    if math.hypot(front[0], front[2]) < 1e-9:
+        return 0.0
+    return math.degrees(math.atan2(front[0], front[2]))
+
+
+def rest_transform(prop: Prop) -> RigidTransform:
+    """Where a prop stands when nothing has moved it: turned `heading_deg` about +Y about its
+    origin, the origin at `position`. Its frame's points (geometry, sites) map into the world."""
+    turn = quat.from_axis_angle(_Y, math.radians(prop.heading_deg))
+    return RigidTransform(turn, np.asarray(prop.position, np.float64))
+
+
+def prop_site_position(prop: Prop, name: str, where: RigidTransform | None = None) -> Float:
+    """World position (3,) m of a space site or grasp site of `prop` (x_front, x_on, handle),
+    with the prop at `where` (its rest placement unless given), heading and all."""
+    placed = rest_transform(prop) if where is None else where
+    return placed.apply(catalogue()[prop.kind].site(name))
 
 
 def stage_site(site: str) -> str:

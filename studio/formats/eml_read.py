@@ -209,16 +209,22 @@ class EmlReader:
         )
 
     def _prop(self, el: etree._Element) -> None:
-        self.v.check_attributes(el, ("id", "kind"), ("class", "name", "position"))
+        self.v.check_attributes(el, ("id", "kind"), ("class", "name", "position", "heading"))
         ident = el.get("id")
         if ident is None or not self._claim_id(el, ident):
             return
         pclass = self.v.enum(el, "class", PropClass, PropClass.SMALL)
         pos = self.v.vector(el, "position", 3, (0.0, 0.0, 0.0))
+        heading = self.v.number(el, "heading", 0.0, low=-360.0, high=360.0)
         x, y, z = pos if pos is not None else (0.0, 0.0, 0.0)
         self.project.props.append(
             Prop(
-                ident, el.get("kind", ""), pclass or PropClass.SMALL, el.get("name", ""), (x, y, z)
+                ident,
+                el.get("kind", ""),
+                pclass or PropClass.SMALL,
+                el.get("name", ""),
+                (x, y, z),
+                heading or 0.0,
             )
         )
 

@@ -83,6 +83,7 @@ def _cast(root: etree._Element, project: Project) -> None:
             el.set("name", p.name)
         if any(p.position):
             el.set("position", _vec(p.position))
+        _set(el, "heading", _num(p.heading_deg, 0.0))
     for ref in project.motions:
         etree.SubElement(root, "motion", {"name": ref.name, "src": ref.src})
     for anim in sorted(project.registration):

@@ -1,5 +1,6 @@
-"""The props: each prop's catalogue geometry (a box when the catalogue does not know it) and its
-world-space path after a pick-up, written as a Transform with Position/OrientationInterpolators.
+"""The props: each prop's catalogue geometry (a box when the catalogue does not know it), its
+place (position and heading) and its world-space path after a pick-up, written as a Transform
+with Position/OrientationInterpolators.
 """
 
 from __future__ import annotations
@@ -59,12 +60,18 @@ def primitive_parts(primitives: tuple[Primitive, ...]) -> list[Part]:
     return out
 
 
+def turned(p: PropWorld) -> bool:
+    """Whether the prop's first place is turned at all (a heading of a tenth of a degree rounds
+    its quaternion's w to 1 but not its axis part)."""
+    return bool(np.any(p.rotation.first[:3] != 0.0))
+
+
 def write_prop(w: Writer, p: PropWorld) -> None:
     """The prop as a DEF Transform at its first place, holding its parts."""
     pd = f"prop_{def_name(p.prop.id)}"
     w.open(f"DEF {pd} Transform {{")
     w.line(f"translation {num(p.translation.first)}")
-    if abs(p.rotation.first[3]) < 1.0:
+    if turned(p):
         w.line(f"rotation {rotation_text(p.rotation.first)}")
     w.open("children [")
     for part in primitive_parts(p.primitives):

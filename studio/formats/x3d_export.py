@@ -13,6 +13,7 @@ from lxml import etree
 from studio import __version__
 from studio.engine import quaternion as quat
 from studio.formats.vrml_export import Curve, HumanoidWorld, PropWorld, World, def_name
+from studio.formats.vrml_props import turned
 from studio.formats.vrml_writer import (
     PROP_COLOR,
     SKIN,
@@ -148,7 +149,7 @@ def _humanoid(doc: _Doc, scene: Element, h: HumanoidWorld) -> None:
 def _prop(doc: _Doc, scene: Element, p: PropWorld) -> None:
     pd = f"prop_{def_name(p.prop.id)}"
     t = etree.SubElement(scene, "Transform", DEF=pd, translation=num(p.translation.first))
-    if abs(p.rotation.first[3]) < 1.0:
+    if turned(p):
         t.set("rotation", rotation_text(p.rotation.first))
     for part in primitive_parts(p.primitives):
         doc.part(t, part, f"{pd}_look")

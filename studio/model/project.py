@@ -50,13 +50,16 @@ class Character:
 
 @dataclass
 class Prop:
-    """An object of the prop catalogue placed in the scene."""
+    """An object of the prop catalogue placed in the scene: its origin (the floor under its
+    centre) at `position` (metres), its front (+Z of its own frame) turned `heading_deg` about
+    +Y from +Z, as a character's is."""
 
     id: str
     kind: str
     prop_class: PropClass = PropClass.SMALL
     name: str = ""
     position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    heading_deg: float = 0.0
 
 
 @dataclass
