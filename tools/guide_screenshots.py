@@ -30,7 +30,7 @@ from pathlib import Path
 
 SENTENCE = 'John waved while he walked to the door. Mary said "Hello John!" happily.'
 EXTRA_SENTENCE = "Then Mary nodded twice."
-WINDOW_SIZE = (1280, 800)
+WINDOW_SIZE = (1440, 1000)
 
 os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
 
@@ -63,7 +63,13 @@ def main(argv: list[str]) -> int:
 
 def shoot(scene: Path, out_dir: Path) -> int:
     from PySide6.QtCore import Qt, QTimer
-    from PySide6.QtWidgets import QAbstractItemView, QApplication, QMessageBox, QWidget
+    from PySide6.QtWidgets import (
+        QAbstractItemView,
+        QApplication,
+        QMessageBox,
+        QTabWidget,
+        QWidget,
+    )
 
     from studio.ui.app import start_window
 
@@ -106,7 +112,14 @@ def shoot(scene: Path, out_dir: Path) -> int:
         )
         window.timeline.select([wave])
         window.session.set_playhead(1.5)
-        save(window.docks["timeline"], "guide-timeline.png")
+        floating(window.docks["timeline"], 1280, 560, "guide-timeline.png")
+
+    def floating(dock: QWidget, width: int, height: int, name: str) -> None:
+        """Shoot `dock` floated at a size that shows all of it, then put it back."""
+        dock.setFloating(True)  # type: ignore[attr-defined]
+        dock.resize(width, height)
+        save(dock, name)
+        dock.setFloating(False)  # type: ignore[attr-defined]
 
     def registration_shot() -> None:
         window.docks["registrationTable"].raise_()
@@ -130,35 +143,24 @@ def shoot(scene: Path, out_dir: Path) -> int:
         window.docks["faceSliders"].raise_()
         window.face.character.setCurrentIndex(window.face.character.findData("john"))
         window.face.set_value("expression", "joy", 0.7)
-        save(window.docks["faceSliders"], "guide-face.png")
+        floating(window.docks["faceSliders"], 520, 480, "guide-face.png")
 
     def director_shot() -> None:
         window.docks["director"].raise_()
         if not window.director.direct():
             print("Direct was refused", file=sys.stderr)
         window.session.set_playhead(1.5)
-        window.director.rules.resizeColumnToContents(0)
-        save(window.docks["director"], "guide-director.png")
+        tabs = window.director.findChild(QTabWidget)
+        if tabs is not None:  # the points of interest and emotions over time
+            tabs.setCurrentIndex(1)
+        floating(window.docks["director"], 760, 720, "guide-director.png")
 
     def preview_shot() -> None:
         window.face.follow()  # the sliders back to the tracks' values
-        dock = window.docks["preview"]
-        dock.setFloating(True)  # larger than its place beside the Face dock
-        dock.resize(760, 520)
         window.session.set_playhead(1.6)
         settle(600)
-        # The door stands between the default camera and John: take the camera switch to the
-        # free camera and orbit it 60 degrees to John's right, as a 150-pixel drag would.
-        panel = window.preview
-        panel.camera_box.setCurrentIndex(panel.camera_box.findData("free"))
-        settle(300)
-        gl = panel.view.gl if panel.view is not None else None
-        if gl is not None:
-            gl.free.orbit(150, 0)
-            gl.update()
-        settle(800)
-        save(dock, "guide-preview.png")
-        dock.setFloating(False)
+        # The default camera films John past the door (it turns until nothing is in the way).
+        floating(window.docks["preview"], 760, 520, "guide-preview.png")
 
     steps: list[Callable[[], None]] = [
         window_shot,
