@@ -157,12 +157,21 @@ class Allocator:
         return np.array([math.sin(rad), 0.0, math.cos(rad)])
 
     def place(self, ref: PropRef, ident: str, distance_m: float) -> Prop:
-        """The prop `ref`, put `distance_m` in front of the character if it is new."""
+        """The prop `ref`, put `distance_m` in front of the character if it is new, turned so
+        that the side it is used from (its user side: x_front, a desk's x_back) faces the
+        character: a chair's seat faces the sitter, a door's front the walker. A prop put where
+        the character stands (a house walked out of) faces the way the character does."""
         if ref.id in self.stage.props:
             return self.stage.props[ref.id]
-        ground = np.array(self.character(ident).position) + self._forward(ident) * distance_m
+        forward = self._forward(ident)
+        ground = np.array(self.character(ident).position) + forward * distance_m
         x, _, z = (round(float(v), 6) for v in ground)
-        prop = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, z))
+        toward = (-forward if distance_m > 0 else forward) + 0.0  # + 0.0: no -0.0, no -180°
+        entry = _entry_or_none(ref.kind)
+        side = (0.0, 0.0, 1.0) if entry is None else entry.site(entry.user_side)
+        yaw_rad = math.atan2(toward[0], toward[2]) - math.atan2(side[0], side[2])
+        heading = round(math.remainder(math.degrees(yaw_rad), 360.0), 3) + 0.0
+        prop = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, z), heading)
         self.stage.props[ref.id] = prop
         self.stage.new_props.append(ref.id)
         return prop

@@ -30,7 +30,7 @@ from studio.engine.grasp import HeldProp, attach, pick_up, site_transform
 from studio.engine.hand_postures import posture
 from studio.engine.humanoid import PoseResult, Skeleton
 from studio.engine.motion import Motion
-from studio.engine.props import PropEntry, RigidTransform, catalogue
+from studio.engine.props import PropEntry, RigidTransform, catalogue, rest_transform
 from studio.engine.sites import site_position
 from studio.model.content import AnimationContent
 from studio.model.project import Prop
@@ -113,7 +113,7 @@ def release_point(motion: Motion, skeleton: Skeleton, hand: str = "right") -> Fl
 
 
 def _rest(prop: Prop) -> RigidTransform:
-    return RigidTransform.of(quat.identity(), np.asarray(prop.position, np.float64))
+    return rest_transform(prop)
 
 
 def _entry(prop: Prop) -> PropEntry | None:
