@@ -19,6 +19,7 @@ from studio.edit import AddCharacter, AddProp, AddRelation, InsertClip, Macro, S
 from studio.edit.base import Change, Command, change
 from studio.edit.keys import SetKey
 from studio.engine.library import MotionLibrary, builtin_library
+from studio.engine.motion import LoopMode
 from studio.engine.registration import registration_row
 from studio.model.allen import AllenRelation, relation_between
 from studio.model.content import ID_PREFIX, AnimationContent, SpeechContent
@@ -133,7 +134,10 @@ class Composer:
     # -- time ------------------------------------------------------------------------------
     def sentence(self, s: Sentence, cursor_s: float) -> float:
         events = self.interp.sentence(s).events
-        blocks = [self.alloc.block(e) if e is not None else None for e in events]
+        blocks: list[Block | None] = [None] * len(events)
+        for k in self._happening_order(s):
+            e = events[k]
+            blocks[k] = self.alloc.block(e) if e is not None else None
         links = {link.b: link for link in s.links}
         done: list[Block] = []
         for k, b in enumerate(blocks):
@@ -142,8 +146,9 @@ class Composer:
             link = links.get(k)
             a = blocks[link.a] if link is not None else None
             if a is not None and a in done and link is not None:
-                rel = R(self.lex.connectives.get(link.connective, "meets"))
+                rel = self._relation(link.connective)
                 place_pair(a, b, rel)
+                self._check_until(a, b, rel)
             elif done:
                 b.move(max(x.end_s for x in done))
             done.append(b)
@@ -157,6 +162,36 @@ class Composer:
                 self.relations.append((a.items[0], b.items[0]))
         self.groups.append((s, done))
         return max(cursor_s, *(b.end_s for b in done))
+
+    def _relation(self, connective: str) -> AllenRelation:
+        return R(self.lex.connectives.get(connective, "meets"))
+
+    def _happening_order(self, s: Sentence) -> list[int]:
+        """The clauses in the order their events begin, for the allocator's state (what is held,
+        where one stands): the clause an "after" or "once" ties to goes first."""
+        order = list(range(len(s.clauses)))
+        for link in s.links:
+            if self._relation(link.connective) in (R.PRECEDED_BY, R.MET_BY):
+                order.remove(link.b)
+                order.insert(order.index(link.a), link.b)
+        return order
+
+    def _check_until(self, a: Block, b: Block, rel: AllenRelation) -> None:
+        """Report an "until" whose activity cannot be made to last until the other event ends
+        (a bounded motion does not loop)."""
+        if rel is not R.FINISHED_BY or not a.items or not b.items:
+            return
+        first, other = a.items[0], b.items[0]
+        stands = relation_between(_range(first), _range(other))
+        if stands is R.FINISHED_BY:
+            return
+        name = first.content.name
+        cycles = name in self.library and self.library[name].loop is LoopMode.CYCLE
+        why = "to a goal keeps the passes that take it there" if cycles else "does not loop"
+        self.interp.problems.append(
+            f"'{first.words}' cannot last until '{other.words}' ends ({name} {why}): they end"
+            f" together, the relation stands '{stands}'"
+        )
 
     def _settle(self, blocks: list[Block], lead: str | None, cursor_s: float) -> None:
         """Shift the sentence to the story's cursor (or, after "meanwhile", alongside the last

@@ -26,7 +26,7 @@ LEXICON_ENV = "STUDIO_LEXICON"
 
 _MERGED: tuple[str, ...] = ("verbs", "inflections", "communication", "emotions", "intensity")
 _MERGED += ("connectives", "repetition", "numbers", "prepositions", "hypernyms", "places")
-_MERGED += ("names", "pronouns")
+_MERGED += ("names", "pronouns", "unsupported_connectives")
 _LISTS: tuple[str, ...] = ("measures", "time_words", "auxiliaries", "determiners", "particles")
 _LISTS += ("copulas", "ignored_adverbs", "nonprops")
 
@@ -43,6 +43,9 @@ class VerbSense:
     bounded: bool | None = None
     repeatable: bool | None = None
     loops: int = 1
+    needs: str | None = None
+    """A path role ("on") without which the bare verb is not understood: "set it on the table"
+    is a put, "set the table" is not."""
 
 
 @dataclass(frozen=True)
@@ -64,14 +67,36 @@ class Lexicon:
     pronouns: Mapping[str, str]
     words: Mapping[str, frozenset[str]] = field(default_factory=dict)
     """The plain word lists: measures, time_words, auxiliaries, determiners, particles, ..."""
+    unsupported_connectives: Mapping[str, str] = field(default_factory=dict)
+    """Connectives the composer cannot show ("or", "if"), with what they express, so that the
+    clause they bring is reported rather than read as an object."""
 
     def listed(self, name: str, word: str) -> bool:
         return word in self.words.get(name, frozenset())
 
     @functools.cached_property
+    def phrasal_heads(self) -> frozenset[str]:
+        """The verbs of the particle verbs ("pick" of "pick up"): known words, though only their
+        particle makes them mean something ("picked the cup up")."""
+        return frozenset(v.split()[0] for v in self.verbs if " " in v)
+
+    @functools.cached_property
     def known_lemmas(self) -> frozenset[str]:
         extra = set(self.communication) | set(self.words.get("copulas", ()))
+        extra |= self.phrasal_heads
         return frozenset(set(self.verbs) | extra | set(self.words.get("auxiliaries", ())))
+
+    def phrasal_uses(self, head: str) -> list[str]:
+        """How the lexicon knows `head`: its particle verbs, and the bare verb with what it
+        needs ("set ... on ..."), for messages."""
+        uses = sorted(v for v in self.verbs if v.startswith(head + " "))
+        sense = self.verbs.get(head)
+        if sense is not None and sense.needs is not None:
+            uses.insert(0, f"{head} ... {sense.needs} ...")
+        return uses
+
+    def connective(self, phrase: str) -> bool:
+        return phrase in self.connectives or phrase in self.unsupported_connectives
 
     def lemma(self, word: str) -> str | None:
         """The known lemma of an inflected form (walked, walking, strolls -> walk), or None."""
@@ -125,6 +150,7 @@ def _senses(raw: Mapping[str, Any]) -> dict[str, VerbSense]:
             entry.get("bounded"),
             entry.get("repeatable"),
             int(entry.get("loops", 1)),
+            entry.get("needs"),
         )
         for name in [lemma, *entry.get("synonyms", ())]:
             senses.setdefault(name, base if name == lemma else replace(base, lemma=name))
@@ -173,6 +199,7 @@ def build(sections: Mapping[str, Any]) -> Lexicon:
         names=dict(sections["names"]),
         pronouns=dict(sections["pronouns"]),
         words={name: frozenset(sections[name]) for name in _LISTS},
+        unsupported_connectives=dict(sections["unsupported_connectives"]),
     )
 
 

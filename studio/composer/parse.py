@@ -1,6 +1,7 @@
-"""CONFUCIUS' surface transformer and language analysis, as a small deterministic rule-based
-analyser: tokens and quotes, sentences, clauses joined by temporal connectives, and per clause
-its subjects, verb (lemma and particle), objects, prepositional phrases and adverbials.
+"""CONFUCIUS' language analysis, as a small deterministic rule-based analyser over the surface
+transformer's tokens and sentences (studio.composer.surface): clauses joined by temporal
+connectives, and per clause its subjects, verb (lemma and particle), objects, prepositional
+phrases and adverbials.
 
 Nothing here knows the project: names and pronouns stay words until studio.composer.semantics
 resolves them.
@@ -8,71 +9,17 @@ resolves them.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 from studio.composer.lexicon import Lexicon, guess_lemma
+from studio.composer.surface import SENTENCE_END, Token, split_sentences, tokenize
 from studio.model.kinds import Expression
 
-_TOKEN = re.compile(
-    r'"(?P<q1>[^"]*)"|\u201c(?P<q2>[^\u201d]*)\u201d|(?P<word>[A-Za-z]+(?:[-\'][A-Za-z]+)*)'
-    r"|(?P<num>\d+)|(?P<punct>[.!?,;:])"
-)
-_SENTENCE_END = frozenset(".!?")
 _SUBORDINATORS = frozenset(
     {"before", "after", "when", "whenever", "while", "whilst", "as", "until", "till", "since"}
 )
-_SUBORDINATORS |= {"as soon as", "during"}
-
-
-@dataclass(frozen=True)
-class Token:
-    text: str
-    kind: str
-    """"word", "quote", "number" or "punct"."""
-    start: int
-    end: int
-
-    @property
-    def low(self) -> str:
-        return self.text.lower()
-
-
-def tokenize(text: str) -> list[Token]:
-    tokens = []
-    for m in _TOKEN.finditer(text):
-        kind = m.lastgroup or "word"
-        if kind in ("q1", "q2"):
-            tokens.append(Token(m.group(kind).strip(), "quote", m.start(), m.end()))
-        else:
-            tokens.append(Token(m.group(0), kind, m.start(), m.end()))
-    return tokens
-
-
-_SAID = frozenset(
-    {"said", "says", "asked", "asks", "replied", "shouted", "whispered", "answered", "cried"}
-)
-
-
-def _quote_ends_sentence(tokens: list[Token], i: int) -> bool:
-    """`"Hello!" Mary nodded.`: a quote ending in . ! or ? followed by a capitalised word ends
-    the sentence, unless that word's clause says who spoke (`"Hello!" John said.`)."""
-    t = tokens[i]
-    if t.kind != "quote" or not t.text or t.text[-1] not in _SENTENCE_END:
-        return False
-    following = tokens[i + 1 : i + 3]
-    if not following or following[0].kind != "word" or not following[0].text[:1].isupper():
-        return False
-    return not any(f.low in _SAID for f in following)
-
-
-def split_sentences(tokens: list[Token]) -> list[list[Token]]:
-    sentences: list[list[Token]] = [[]]
-    for i, t in enumerate(tokens):
-        sentences[-1].append(t)
-        if (t.kind == "punct" and t.text in _SENTENCE_END) or _quote_ends_sentence(tokens, i):
-            sentences.append([])
-    return [s for s in sentences if any(t.kind != "punct" for t in s)]
+_SUBORDINATORS |= {"as soon as", "during", "once", "because", "if", "unless"}
+_OBJECT_PRONOUNS = frozenset({"him", "her", "them", "his", "their", "its"})
 
 
 @dataclass(frozen=True)
@@ -125,6 +72,15 @@ class Sentence:
     links: list[Link]
     lead: str | None = None
     """A connective opening the sentence ("Meanwhile", "Then"): how it follows the one before."""
+    fronted: bool = False
+    """The last clause is a subordinate one that opens the sentence ("While John walked, he
+    said ..."): it is placed against the main clause, but read first (for pronouns)."""
+
+    @property
+    def text_order(self) -> list[int]:
+        """The clauses in the order the text has them."""
+        n = len(self.clauses)
+        return [n - 1, *range(n - 1)] if self.fronted else list(range(n))
 
 
 def _match(lex: Lexicon, words: list[str], i: int, phrases: object) -> str | None:
@@ -141,6 +97,7 @@ class Analyser:
 
     def __init__(self, lex: Lexicon) -> None:
         self.lex = lex
+        self.connectives = {**lex.connectives, **lex.unsupported_connectives}
 
     # -- word classes -----------------------------------------------------------------------
     def is_name(self, t: Token, first: bool) -> bool:
@@ -149,7 +106,9 @@ class Analyser:
         low, lex = t.low, self.lex
         if low in lex.names:
             return True
-        if low in lex.pronouns or lex.listed("determiners", low) or low in lex.connectives:
+        if low in lex.pronouns or lex.listed("determiners", low) or lex.connective(low):
+            return False
+        if lex.listed("time_words", low):
             return False
         if first:
             known = lex.lemma(low) is not None or low in lex.emotions
@@ -165,10 +124,40 @@ class Analyser:
             return False
         low = toks[i].low
         if low in self.lex.pronouns and self.lex.pronouns[low] != "none":
-            return low not in ("him", "her", "them", "his", "their")
-        return self.is_name(toks[i], False) or (
-            self.is_verb(low) and not self.lex.listed("time_words", low)
+            return low not in _OBJECT_PRONOUNS
+        # "and smiled": a past form the lexicon lacks is still a verb, to report as unknown.
+        past = low.endswith("ed") and len(low) > 4 and toks[i].text.islower()
+        unknown_past = past and self.lex.lemma(low) is None and low not in self.lex.emotions
+        return (
+            self.is_name(toks[i], False)
+            or unknown_past
+            or (self.is_verb(low) and not self.lex.listed("time_words", low))
         )
+
+    def subject_at(self, toks: list[Token], i: int) -> bool:
+        """Whether word i can be a subject: a name or a subject pronoun."""
+        if i >= len(toks) or toks[i].kind != "word":
+            return False
+        low = toks[i].low
+        if low in self.lex.pronouns:
+            return self.lex.pronouns[low] != "none" and low not in _OBJECT_PRONOUNS
+        return self.is_name(toks[i], False)
+
+    def clause_ahead(self, toks: list[Token], i: int) -> bool:
+        """Whether a clause starts at token i: its subjects (if any), then a verb."""
+        rest, lex = toks[i:], self.lex
+        k = self._subject_end(rest)
+        while k < len(rest) and (
+            lex.listed("ignored_adverbs", rest[k].low)
+            or rest[k].low in lex.emotions
+            or rest[k].low in lex.intensity
+        ):
+            k += 1
+        return k < len(rest) and rest[k].kind == "word" and self.is_verb(rest[k].low)
+
+    def _says(self, t: Token) -> bool:
+        lemma = self.lex.lemma(t.low) if t.kind == "word" else None
+        return lemma is not None and lemma in self.lex.communication
 
     # -- sentences -----------------------------------------------------------------------------
     def sentences(self, text: str) -> list[Sentence]:
@@ -177,13 +166,13 @@ class Analyser:
     def sentence(self, text: str, toks: list[Token]) -> Sentence:
         surface = text[toks[0].start : toks[-1].end]
         words = [t.low if t.kind == "word" else "\0" for t in toks]
-        lead = _match(self.lex, words, 0, self.lex.connectives)
+        lead = _match(self.lex, words, 0, self.connectives)
         body, subordinate = toks, None
         if lead is not None:
             n = len(lead.split())
-            comma = next((k for k, t in enumerate(toks) if t.text == ","), None)
-            if lead in _SUBORDINATORS and comma is not None and comma > n:
-                subordinate, body = toks[n:comma], toks[comma + 1 :]
+            split = self._fronted(toks, n) if lead in _SUBORDINATORS else None
+            if split is not None:
+                subordinate, body = toks[n : split[0]], toks[split[1] :]
             else:
                 body = toks[n + 1 :] if n < len(toks) and toks[n].text == "," else toks[n:]
         parts = self.split_clauses(body)
@@ -193,7 +182,28 @@ class Analyser:
             conn, lead = lead, None
             clauses.append(self.clause(text, subordinate))
             links.append(Link(0, len(clauses) - 1, conn))
-        return Sentence(surface, clauses, links, lead)
+        return Sentence(surface, clauses, links, lead, fronted=subordinate is not None)
+
+    def _fronted(self, toks: list[Token], n: int) -> tuple[int, int] | None:
+        """Where the subordinate clause opening a sentence (after its connective, n words) ends
+        and the main clause starts: at the first comma after its verb, or after a line ending in
+        one ('When John said "Go," Mary ran'), else where a subject and its verb begin ("When
+        Mary arrived John waved"). None: there is no main clause."""
+        for j in range(n + 1, len(toks) - 1):
+            t = toks[j]
+            if t.text == "," and self._has_verb_word(toks[n:j]):
+                return j, j + 1
+            line = t.kind == "quote" and t.text.endswith(",")
+            if line and self._has_verb_word(toks[n:j]) and self.clause_ahead(toks, j + 1):
+                return j + 1, j + 1
+        for j in range(n + 1, len(toks)):
+            if (
+                self.subject_at(toks, j)
+                and self._has_verb_word(toks[n:j])
+                and self.clause_ahead(toks, j)
+            ):
+                return j, j
+        return None
 
     def split_clauses(self, toks: list[Token]) -> list[tuple[list[Token], str | None]]:
         """Clauses and the connective before each (None for the first)."""
@@ -201,21 +211,38 @@ class Analyser:
         parts: list[tuple[list[Token], str | None]] = [([], None)]
         i = 0
         while i < len(toks):
-            conn = _match(self.lex, words, i, self.lex.connectives)
+            conn = _match(self.lex, words, i, self.connectives)
             current = parts[-1][0]
             if conn is not None and self._has_verb(current):
                 n = len(conn.split())
                 j = i + n + (1 if i + n < len(toks) and toks[i + n].text == "," else 0)
-                if self.starts_clause(toks, j):
+                # "John waved to Mary and Sue": a name with no verb of its own is no clause.
+                people = self.subject_at(toks, j) and not self.clause_ahead(toks, j)
+                if self.starts_clause(toks, j) and not people:
                     parts.append(([], conn))
                     i = j
                     continue
-            if toks[i].text in _SENTENCE_END:
+            # "John stood up, waved and left", 'John said "Go," Mary ran': a comma before a
+            # clause of its own (a verb, or a subject and a verb) joins like "and".
+            comma = toks[i].text == ","
+            if comma and self._has_verb_word(current) and self.clause_ahead(toks, i + 1):
+                parts.append(([], ","))
+                i += 1
+                continue
+            if toks[i].text in SENTENCE_END:
                 i += 1
                 continue
             current.append(toks[i])
             i += 1
+            line = toks[i - 1].kind == "quote" and toks[i - 1].text.endswith(",")
+            if line and self._has_verb_word(current[:-1]) and self.clause_ahead(toks, i):
+                parts.append(([], ","))
         return [(p, c) for p, c in parts if p]
+
+    def _has_verb_word(self, toks: list[Token]) -> bool:
+        """Whether the part has a verb the lexicon knows, or a line (not just "Suddenly,")."""
+        rest = toks[self._subject_end(toks) :]
+        return any(t.kind == "quote" or (t.kind == "word" and self.is_verb(t.low)) for t in rest)
 
     def _has_verb(self, toks: list[Token]) -> bool:
         k = self._subject_end(toks)
@@ -239,8 +266,12 @@ class Analyser:
     def clause(self, text: str, toks: list[Token]) -> Clause:
         c = Clause(text[toks[0].start : toks[-1].end] if toks else "")
         if toks and toks[0].kind == "quote":
-            # `"Good night!" John said` is `John said "Good night!"`.
+            # `"Good night!" John said` is `John said "Good night!"`, and so is
+            # `"Good night!" said John`.
             toks = [*toks[1:], toks[0]]
+            if len(toks) > 2 and self._says(toks[0]) and self.subject_at(toks, 1):
+                toks = [toks[1], toks[0], *toks[2:]]
+        toks = self._opening(c, toks)
         k = self._subject_end(toks)
         c.subjects = [
             Mention(t.text, t.low in self.lex.pronouns)
@@ -250,6 +281,22 @@ class Analyser:
         k = self._verb(c, toks, k)
         self._rest(c, toks, k)
         return c
+
+    def _opening(self, c: Clause, toks: list[Token]) -> list[Token]:
+        """The clause after the adverbs opening it ("Suddenly, John waved", "Yesterday John
+        waved", "Happily, Mary nodded": the feeling is kept)."""
+        lex = self.lex
+        k = 0
+        while k < len(toks) - 1 and toks[k].kind in ("word", "punct"):
+            low = toks[k].low
+            if low in lex.emotions and not self.is_name(toks[k], True):
+                c.emotion = (lex.emotions[low], lex.default_intensity)
+            elif not (
+                low == "," or lex.listed("ignored_adverbs", low) or lex.listed("time_words", low)
+            ):
+                break
+            k += 1
+        return toks[k:]
 
     def _verb(self, c: Clause, toks: list[Token], k: int) -> int:
         lex = self.lex
@@ -264,6 +311,10 @@ class Analyser:
                 or toks[k].low == "to"
                 or lex.listed("ignored_adverbs", toks[k].low)
             ):
+                k += 1
+            elif toks[k].low in lex.emotions and nxt and self.is_verb(nxt):
+                # "she happily nodded": the manner word before the verb.
+                c.emotion = (lex.emotions[toks[k].low], lex.default_intensity)
                 k += 1
             else:
                 break
@@ -297,10 +348,18 @@ class Analyser:
         lex = self.lex
         words = [t.low if t.kind == "word" else "\0" for t in toks]
         weight: float | None = None
+        separable = self._separable(c)
+        lines: list[Token] = []
         while k < len(toks):
             t = toks[k]
             if t.kind == "quote":
-                c.quote = t.text
+                lines.append(t)
+                k += 1
+                continue
+            if words[k] in separable and (c.objects or c.persons):
+                # The particle after the object: "set the cup down", "picked it up".
+                c.verb, c.verb_word = f"{c.verb} {words[k]}", f"{c.verb_word} {t.text}"
+                c.known_verb, separable = True, frozenset()
                 k += 1
                 continue
             counted = t.kind == "number" or words[k] in lex.numbers
@@ -327,7 +386,20 @@ class Analyser:
                 c.emotion = (lex.emotions[words[k]], weight or lex.default_intensity)
                 k += 1
                 continue
-            k = self._argument(c, toks, words, k)
+            k = self._argument(c, toks, words, k, separable)
+        if lines:
+            # A line split by its speaker ('"Hello," said John, "how are you?"') is one line;
+            # the comma that hands it back to the narration is not said.
+            text = " ".join(t.text for t in sorted(lines, key=lambda t: t.start))
+            c.quote = text.removesuffix(",").rstrip() or text
+
+    def _separable(self, c: Clause) -> frozenset[str]:
+        """The particles that may follow this verb's object: those of its particle verbs that
+        take an object ("set ... down"; not "set off", which takes none)."""
+        if c.verb is None or " " in c.verb:
+            return frozenset()
+        senses = ((p, self.lex.verbs.get(f"{c.verb} {p}")) for p in self.lex.words["particles"])
+        return frozenset(p for p, s in senses if s is not None and s.valency >= 2)
 
     def _phrase(self, c: Clause, words: list[str], k: int) -> int:
         lex = self.lex
@@ -345,7 +417,9 @@ class Analyser:
             return 4
         return 0
 
-    def _argument(self, c: Clause, toks: list[Token], words: list[str], k: int) -> int:
+    def _argument(
+        self, c: Clause, toks: list[Token], words: list[str], k: int, stops: frozenset[str]
+    ) -> int:
         lex = self.lex
         prep = _match(lex, words, k, lex.prepositions)
         start = k + (len(prep.split()) if prep else 0)
@@ -355,7 +429,7 @@ class Analyser:
             if person and t.low not in ("his", "their", "its"):
                 c.persons.append(Mention(t.text, t.low in lex.pronouns))
                 return start + 1
-        np, end = self._noun_phrase(toks, words, start)
+        np, end = self._noun_phrase(toks, words, start, stops)
         if np is None:
             return max(end, k + 1)
         if prep is not None and lex.prepositions[prep] != "with":
@@ -365,7 +439,7 @@ class Analyser:
         return end
 
     def _noun_phrase(
-        self, toks: list[Token], words: list[str], k: int
+        self, toks: list[Token], words: list[str], k: int, stops: frozenset[str] = frozenset()
     ) -> tuple[NounPhrase | None, int]:
         lex = self.lex
         taken: list[str] = []
@@ -374,10 +448,12 @@ class Analyser:
             w = words[j]
             stop = (w in lex.prepositions and w != "of") or w in lex.emotions or w == "and"
             counted = (w in lex.numbers or w.isdigit()) and words[j + 1 : j + 2] == ["times"]
-            if stop or counted or w in lex.connectives or self._phrase(Clause(""), words, j):
+            if stop or counted or lex.connective(w) or self._phrase(Clause(""), words, j):
                 break
-            if lex.listed("ignored_adverbs", w) and taken:
-                break
+            if lex.listed("ignored_adverbs", w) or w in stops:
+                if taken:
+                    break
+                return None, j + 1  # "waved back", "walked away, slowly": no object
             taken.append(toks[j].text)
             j += 1
         nouns = [w for w in taken if not lex.listed("determiners", w.lower())]

@@ -154,7 +154,44 @@ class Interpreter:
 
     # -- events --------------------------------------------------------------------------------
     def sentence(self, s: Sentence) -> SentenceEvents:
-        return SentenceEvents(s, [self.event(c) for c in s.clauses])
+        """The events of the sentence's clauses, read in the order of the text so that "he" in
+        'While John walked, he said ...' is John; a fronted clause whose pronoun points ahead
+        ("Before she left, Mary waved") is read after the main clause."""
+        order = s.text_order
+        if s.fronted and not self._resolvable(s.clauses[order[0]]):
+            order = list(range(len(s.clauses)))
+        unsupported = self.lex.unsupported_connectives
+        if s.lead is not None and s.lead in unsupported:
+            self.problems.append(
+                f"'{s.text}': '{s.lead}' ({unsupported[s.lead]}) is not understood;"
+                " composed as if it simply happened"
+            )
+        left_out = {link.b: link for link in s.links if link.connective in unsupported}
+        events: list[Event | None] = [None] * len(s.clauses)
+        for k in order:
+            link = left_out.get(k)
+            if link is None:
+                events[k] = self.event(s.clauses[k])
+                continue
+            self.problems.append(
+                f"'{link.connective} {s.clauses[k].text}': '{link.connective}'"
+                f" ({unsupported[link.connective]}) is not understood; that clause is left out"
+                f" and '{s.clauses[link.a].text}' is composed on its own"
+            )
+        return SentenceEvents(s, events)
+
+    def _resolvable(self, c: Clause) -> bool:
+        """Whether the clause's subject names someone already met (a pronoun of their gender)."""
+        by_id = {m.id: m for m in self.cast}
+        for m in c.subjects:
+            if not m.pronoun:
+                return True
+            gender = self.lex.pronouns.get(m.word.lower(), "any")
+            if gender == "plural":
+                return bool(self.last_agents)
+            if any(gender == "any" or by_id[r].gender in (gender, "?") for r in self.recent):
+                return True
+        return not c.subjects and bool(self.last_agents)
 
     def event(self, c: Clause) -> Event | None:
         agents = self.agents(c)
@@ -167,8 +204,13 @@ class Interpreter:
         if c.quote is not None:
             e.speech = c.quote
             e.voice = dict(self.lex.communication.get(verb, {}))
-        if verb in self.lex.verbs:
-            self._action(e, self.lex.verbs[verb])
+        sense = self.lex.verbs.get(verb)
+        if sense is not None and sense.needs is not None and sense.needs not in dict(c.paths):
+            # "set the table" is not "set the cup on the table".
+            self._unknown(c)
+            return None
+        if sense is not None:
+            self._action(e, sense)
         elif verb in self.lex.communication:
             if c.quote is None:
                 self.problems.append(f"'{c.text}': '{c.verb_word}' without a quoted line to say")
@@ -184,6 +226,17 @@ class Interpreter:
         return e
 
     def _unknown(self, c: Clause) -> None:
+        if c.verb is None:
+            self.problems.append(f"'{c.text}': no verb found")
+            return
+        uses = self.lex.phrasal_uses(c.verb)
+        if uses:
+            known = ", ".join(f"'{u}'" for u in uses[:-1])
+            known = f"{known} or '{uses[-1]}'" if known else f"'{uses[-1]}'"
+            self.problems.append(
+                f"'{c.text}': '{c.verb_word}' is understood only as {known}; not composed"
+            )
+            return
         close = self.lex.closest_verbs(c.verb or "")
         hint = f" (closest: {', '.join(close)})" if close else " (no close verb in the lexicon)"
         if self.lex.listed("copulas", c.verb or ""):
