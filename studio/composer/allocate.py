@@ -166,11 +166,8 @@ class Allocator:
         forward = self._forward(ident)
         ground = np.array(self.character(ident).position) + forward * distance_m
         x, _, z = (round(float(v), 6) for v in ground)
-        toward = (-forward if distance_m > 0 else forward) + 0.0  # + 0.0: no -0.0, no -180°
-        entry = _entry_or_none(ref.kind)
-        side = (0.0, 0.0, 1.0) if entry is None else entry.site(entry.user_side)
-        yaw_rad = math.atan2(toward[0], toward[2]) - math.atan2(side[0], side[2])
-        heading = round(math.remainder(math.degrees(yaw_rad), 360.0), 3) + 0.0
+        toward = -forward if distance_m > 0 else forward
+        heading = _facing(ref.kind, toward)
         prop = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, z), heading)
         self.stage.props[ref.id] = prop
         self.stage.new_props.append(ref.id)
@@ -278,7 +275,11 @@ class Allocator:
         )
         if placed is None and staged.surface_at is not None:
             x, _, z = (round(float(v), 6) for v in staged.surface_at)
-            prop = Prop(surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z))
+            toward = np.array(self._ground(agent), np.float64) - np.array([x, 0.0, z])
+            heading = _facing(surface.kind, toward)  # its user side towards the character
+            prop = Prop(
+                surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z), heading
+            )
             self.stage.props[surface.id] = prop
             self.stage.new_props.append(surface.id)
         return staged
@@ -413,3 +414,15 @@ def voiced_markup(text: str, voice: dict[str, str]) -> Markup:
         if tag in voice:
             nodes = (MarkupElement(tag, ((attr, voice[tag]),), nodes),)
     return Markup(nodes)
+
+
+def _facing(kind: str, toward: np.ndarray) -> float:
+    """The heading (degrees) that turns a prop of `kind`'s user side (x_front; a desk's x_back)
+    to point along `toward` (on the floor)."""
+    toward = toward + 0.0  # no -0.0: atan2 would give -180° for 180°
+    if float(np.hypot(toward[0], toward[2])) < 1e-9:
+        return 0.0
+    entry = _entry_or_none(kind)
+    side = (0.0, 0.0, 1.0) if entry is None else entry.site(entry.user_side)
+    yaw_rad = math.atan2(toward[0], toward[2]) - math.atan2(side[0], side[2])
+    return round(math.remainder(math.degrees(yaw_rad), 360.0), 3) + 0.0  # + 0.0: no -0.0

@@ -138,3 +138,15 @@ def test_the_vrml_export_keys_the_cup_onto_the_table() -> None:
     world = prop_world(ev, cup, times, [])
     np.testing.assert_allclose(world.translation.values[-1], cup_at(ev, times[-1]), atol=1e-4)
     np.testing.assert_allclose(world.translation.values[0], cup.position, atol=1e-4)
+
+
+def test_a_table_brought_in_to_put_on_faces_the_character() -> None:
+    from studio.engine.props import prop_site_position
+
+    p, _c, _ev = composed("Mary picked up the cup and put it on the table.")
+    table = next(x for x in p.props if x.kind == "table")
+    mary = np.array(p.characters[0].position)
+    entry = catalogue().resolve("table").entry
+    user_side = prop_site_position(table, entry.user_side)
+    centre = np.array(table.position)
+    assert np.linalg.norm((user_side - mary)[[0, 2]]) < np.linalg.norm((centre - mary)[[0, 2]])
