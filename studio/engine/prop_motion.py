@@ -12,8 +12,8 @@ put_down, put_on) lets it come to rest upright, keeping its heading, on what is 
 highest flat top (`PropEntry.top_surface`, a table's top) of a prop lying there whose footprint,
 grown by `SUPPORT_MARGIN_M`, holds the prop's base and whose top is no more than
 `SUPPORT_TOLERANCE_M` above it, clamped inside that footprint; else the floor. It rests there
-from the moment of release on (a cup put_on lets go within a few mm of a table's top; the
-squat of put_down lets go about 0.4 m above the floor, so that cup drops in one frame).
+from the moment of release on (a cup put_on lets go within a few mm of a table's top, and the
+squat of put_down within a millimetre of the floor).
 """
 
 from __future__ import annotations

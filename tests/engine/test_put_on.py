@@ -151,7 +151,7 @@ def test_put_down_beside_a_table_ends_on_the_floor_under_it() -> None:
     ev = Evaluator(_project("put_down", (0.0, 0.0, 0.75)))
     release_s = _release_s("put_down")
     let_go = _cup(ev, release_s - 1e-3).translation
-    assert 0.2 < let_go[1] < TABLE_TOP_M - 0.2  # the squat lets go under the table's top...
+    assert let_go[1] < 0.05  # the squat lets go at the floor, under the table's top...
     end = _cup(ev, 6.0).translation
     assert end[1] == pytest.approx(0.0, abs=1e-9)  # ...so the cup rests on the floor below
     np.testing.assert_allclose(end[[0, 2]], let_go[[0, 2]], atol=0.01)

@@ -3,18 +3,23 @@ throw."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
+from functools import cache
 
 import numpy as np
 
+from studio.engine import quaternion as quat
 from studio.engine.motion_json import motion_from_json
 from studio.engine.prop_motion import GRASP_EVENTS
-from studio.engine.sites import site_position
+from studio.engine.props import RigidTransform, catalogue
+from studio.engine.sites import NEAR_DISTANCE_M, site_position
 
 from .poses import arm_keys, fist, legs, right_hand
 from .rig import ARM2, BODY, L_ARM, REST, SK, SPINE, Float, Pose
 from .solve import crouch_target, planted, reach
 from .spec import Spec
+from .squat import hand_turn, look_at, open_knees, open_knees_keyed, pose_of, reach_turned
 from .write import build
 
 MOUTH = (-0.04, 1.47, 0.17)
@@ -73,57 +78,169 @@ def hammer() -> Spec:
     ).keys(keys)
 
 
-def _floor_reach(name: str, picking: bool) -> Spec:
-    low = {
-        **legs(-75, 95, 38),
-        "skullbase": (-10, 0, 0),
-        "l_shoulder": (-35, 0, 12),
-        "l_elbow": (-30, 0, 0),
-    }
-    stand_p = {**legs(0, 0, 0), "skullbase": (0, 0, 0), **REST}
-    floor, carry = (-0.16, 0.17, 0.42), (-0.18, 0.95, 0.28)
-    open_h, grip = right_hand(0.1), right_hand(0.6)
-    body_low = dict(low)
-    # The reach is solved for the crouched body, so it starts from that body's pose.
-    arm_low = reach(body_low, "r", crouch_target(body_low, floor))
-    arm_low = {k: v for k, v in arm_low.items() if k.startswith("r_")}
-    carry_p = reach({}, "r", carry, twist=10)
+def _floor_grasp() -> tuple[float, float, float]:
+    """Where the right grip site takes a cup from the floor (m, from the ground point, +Z ahead):
+    the cup's pick_up grasp site (its handle, studio/data/props.json) with the cup stood
+    NEAR_DISTANCE_M ahead, its user side turned to the figure, as the composer places it."""
+    cup = catalogue()["cup"]
+    side = cup.site(cup.user_side)
+    turn = quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), math.pi - math.atan2(side[0], side[2]))
+    placed = RigidTransform(turn, np.array([0.0, 0.0, NEAR_DISTANCE_M]))
+    x, y, z = (round(float(v), 4) for v in placed.apply(cup.site(cup.grasp("pick_up").site)))
+    return (x, y, z)
+
+
+FLOOR_REACH = _floor_grasp()
+FLOOR_S = 2.4
+PICK_S = GRASP_EVENTS["pick_up"][1] * FLOOR_S
+"""When pick_up closes its hand on the prop: where the engine attaches it (1.32 s)."""
+PUT_S = GRASP_EVENTS["put_down"][1] * FLOOR_S
+"""When put_down lets the prop go (1.44 s)."""
+CARRY = (-0.18, 0.95, 0.28)
+"""Where the right wrist holds what pick_up took (m): the start of put_down and put_on."""
+CROUCH_LEGS = (-92.0, 115.0, 28.0)
+"""The crouch's hip flexion, knee flexion and knees' turn outward (degrees, see open_knees)."""
+CROUCH_TRUNK = {"HumanoidRoot": (32.0, 0.0, 0.0), "sacroiliac": (-25.0, 0.0, 0.0)}
+"""The crouch's root pitched forward (the trunk leans with it) and its pelvis tipped back on
+it, nearly level: the hips can flex far enough for the thighs to come up towards level."""
+CROUCH_VL5 = (62.0, 22.0, 0.0)
+"""The lumbar bend of the crouch, turned to the left: the right shoulder comes forward and
+down, within reach of a cup 0.6 m ahead with the elbow still bent."""
+LEFT_HANG = (0.03, -0.45, 0.12)
+"""Where the crouch's left wrist hangs from the left shoulder (m): in front of the left knee."""
+GRASP_TIP = (18.0, 0.0, 18.0)
+"""How far (Euler XYZ degrees, world) the hand at the floor is tipped from its carrying turn.
+Held as it carries, its fingers would go 4 cm into the floor; tipped, they clear it, and what
+it takes is carried tilted by about 25°."""
+TAKE_CURL = 0.75
+"""How far the fingers close on the handle (1: a fist); the ring and little finger, under it,
+curl further, off the floor."""
+ABOVE_M = 0.07
+"""How high over the grasp point the hand comes down from, and goes back up to."""
+
+
+@cache
+def _crouch() -> Pose:
+    """The squat both floor reaches bottom out in, the right arm not yet placed: knees open so
+    the trunk leans down between them, feet flat, the centre of mass over the feet, the left
+    arm hanging in front of the left knee, the eyes on the grasp point."""
+    body = open_knees(dict(CROUCH_TRUNK), *CROUCH_LEGS)
+    body["vl5"] = CROUCH_VL5
+    shoulder = pose_of(body).joint_positions[0, SK.index("l_shoulder")]
+    body.update(reach(body, "l", crouch_target(body, shoulder + np.array(LEFT_HANG))))
+    body["skullbase"] = look_at(body, FLOOR_REACH)
+    return body
+
+
+@cache
+def _carry() -> Pose:
+    """The right arm holding at CARRY: where pick_up ends and put_down and put_on start."""
+    return reach({}, "r", CARRY, twist=10)
+
+
+def _crouched_arm(grip_m: Sequence[float]) -> Pose:
+    """The right arm of the crouch with its grip site on `grip_m`, the hand tipped GRASP_TIP
+    from how it carries."""
+    carrying = hand_turn({**_carry(), "r_wrist": (0.0, 0.0, 0.0)})
+    tip = quat.from_euler(np.array(GRASP_TIP), "XYZ")
+    return reach_turned(_crouch(), grip_m, quat.multiply(tip, carrying))
+
+
+def _between(a: Pose, b: Pose, w: float) -> Pose:
+    """The pose `w` of the way from `a` to `b` (the same joints), angle by angle."""
+    return {j: _part(p, b[j], w) for j, p in a.items()}
+
+
+def _part(a: Sequence[float], b: Sequence[float], w: float) -> tuple[float, float, float]:
+    x, y, z = (p + w * (q - p) for p, q in zip(a, b, strict=True))
+    return (x, y, z)
+
+
+Keys = list[tuple[float, Pose, tuple[float, float, float]]]
+"""Key poses with the (hip, knee, swivel) of their legs (see open_knees_keyed)."""
+
+
+def _pick_keys(stand: Pose, at: Pose, above: Pose, take: Pose, carried: Pose) -> Keys:
+    """Down to half-open over the handle, onto it closing, held round the grasp, up carrying;
+    a key part way up keeps the rise at an even pace (the cup moves under 2.5 cm a frame)."""
+    up, down = (0.0, 0.0, 0.0), CROUCH_LEGS
+    return [
+        (0.0, {**stand, **right_hand(0.1)}, up),
+        (0.95, {**above, **right_hand(0.3)}, down),
+        (PICK_S - 0.05, {**at, **take}, down),
+        (PICK_S + 0.06, at, down),
+        (1.89, _between({**at, **take}, carried, 0.42), _part(down, up, 0.42)),
+        (FLOOR_S, carried, up),
+    ]
+
+
+def _put_keys(stand: Pose, at: Pose, above: Pose, take: Pose, carried: Pose) -> Keys:
+    """A moment still, down over the floor, the last few cm slowly, held round the release, the
+    hand up opening, standing; a key part way down keeps the pace even."""
+    up, down = (0.0, 0.0, 0.0), CROUCH_LEGS
+    lowered = {**above, **take}
+    return [
+        (0.0, carried, up),
+        (0.15, carried, up),
+        (0.75, _between(carried, lowered, 0.62), _part(up, down, 0.62)),
+        (1.2, lowered, down),
+        (PUT_S - 0.06, at, down),
+        (PUT_S + 0.05, at, down),
+        (PUT_S + 0.3, {**above, **right_hand(0.3)}, down),
+        (FLOOR_S, {**stand, **REST, **right_hand(0.1)}, up),
+    ]
+
+
+def _floor_reach(picking: bool, grip_m: Sequence[float]) -> Spec:
+    """pick_up (`picking`) or put_down, crouched with the right grip site aimed at `grip_m`,
+    which the hand comes down onto from ABOVE_M over it."""
+    upright = {"HumanoidRoot": (0, 0, 0), "sacroiliac": (0, 0, 0), "r_wrist": (0, 0, 0)}
+    stand = {**legs(0, 0, 0), **upright, "skullbase": (0, 0, 0), **REST}
+    at = {**_crouch(), **_crouched_arm(grip_m)}
+    over = (grip_m[0], grip_m[1] + ABOVE_M, grip_m[2])
+    above = {**_crouch(), **_crouched_arm(over)}
+    # Index and middle finger round the handle; the ring and little finger curl under it.
+    under = {k: v for k, v in fist("r", 0.9).items() if "ring" in k or "pinky" in k}
+    take, grip = {**right_hand(TAKE_CURL), **under}, right_hand(0.6)
+    carried = {**stand, **_carry(), **grip}
     if picking:
-        keys = [
-            (0.0, {**stand_p, **open_h}),
-            (1.0, {**low, **arm_low, **open_h}),
-            (1.3, grip),
-            (2.4, {**stand_p, **carry_p}),
-        ]
-        description = "Squats, takes something from the floor in the right hand, stands holding it."
+        keys = _pick_keys(stand, at, above, take, carried)
+        description = (
+            "Squats, knees apart, and takes something from the floor 0.6 m ahead in the right"
+            " hand (a cup by its handle), stands holding it."
+        )
     else:
-        keys = [
-            (0.0, {**stand_p, **carry_p, **grip}),
-            (1.1, {**low, **arm_low}),
-            (1.4, open_h),
-            (2.4, {**stand_p, **REST}),
-        ]
-        description = "Squats holding something in the right hand, sets it on the floor, stands."
-    return planted(
-        Spec(
-            name,
-            "manipulation",
-            2.4,
-            "once",
-            repeatable=True,
-            description=description,
-            at2=[*BODY],
-            at1=list(grip),
-        ).keys(keys)
-    )
+        keys = _put_keys(stand, at, above, take, carried)
+        description = (
+            "Squats holding something in the right hand, sets it on the floor 0.6 m ahead"
+            " (where pick_up takes it from), stands."
+        )
+    spec = Spec(
+        "pick_up" if picking else "put_down",
+        "manipulation",
+        FLOOR_S,
+        "once",
+        repeatable=True,
+        description=description,
+        at2=[*BODY],
+        at1=list(grip),
+    ).keys([(t, pose) for t, pose, _ in keys])
+    return planted(open_knees_keyed(spec, [(t, knees) for t, _, knees in keys]))
+
+
+@cache
+def _floor_aim() -> tuple[float, ...]:
+    """The aim that puts pick_up's grip site on FLOOR_REACH at its grasp; put_down shares it, so
+    a cup taken from the floor goes back down where it stood, as it stood."""
+    return _site_aim(lambda aim: _floor_reach(True, aim), FLOOR_REACH, PICK_S)
 
 
 def pick_up() -> Spec:
-    return _floor_reach("pick_up", True)
+    return _floor_reach(True, _floor_aim())
 
 
 def put_down() -> Spec:
-    return _floor_reach("put_down", False)
+    return _floor_reach(False, _floor_aim())
 
 
 SURFACE_REACH = (-0.16, 0.80, 0.50)
@@ -149,22 +266,32 @@ def _grip_site(spec: Spec, t: float) -> Float:
     return site
 
 
-def _site_reach(make: Callable[[Sequence[float]], Spec], goal: Sequence[float], t: float) -> Spec:
-    """The spec `make` builds for the wrist target that puts the grip site on `goal` at `t`.
+def _site_aim(
+    make: Callable[[Sequence[float]], Spec], goal: Sequence[float], t: float
+) -> tuple[float, ...]:
+    """The target for which `make` builds a spec whose grip site is on `goal` at `t`.
 
-    The arm is solved for the wrist centre; the hand beyond it and the planted root shift the
-    site, so the target is corrected by what the played motion misses (a few passes).
+    The arm is solved for where its target says (put_on: the wrist centre); the hand beyond it
+    and the planted root shift the site, so the target is corrected by what the played motion
+    misses (a few passes).
     """
     aim = np.asarray(goal, float)
     target = aim.copy()
-    spec = make(tuple(target))
+    used: tuple[float, ...] = tuple(target)
+    spec = make(used)
     for _ in range(5):
         miss = aim - _grip_site(spec, t)
         if np.linalg.norm(miss) < 2e-3:
             break
         target = target + miss
-        spec = make(tuple(np.round(target, 4)))
-    return spec
+        used = tuple(np.round(target, 4))
+        spec = make(used)
+    return used
+
+
+def _site_reach(make: Callable[[Sequence[float]], Spec], goal: Sequence[float], t: float) -> Spec:
+    """The spec `make` builds for the wrist target that puts the grip site on `goal` at `t`."""
+    return make(_site_aim(make, goal, t))
 
 
 def _surface_reach(target: Sequence[float]) -> Spec:
