@@ -80,20 +80,21 @@ class LibraryTree(QTreeWidget):
         )
 
 
-def animation_mime(names: Sequence[str]) -> QMimeData:
+def _named_mime(kind: str, names: Sequence[str]) -> QMimeData:
+    """A drag of the first of `names` as `kind` (and as text, for other programs)."""
     mime = QMimeData()
     if names:
-        mime.setData(ANIMATION_MIME, names[0].encode("utf-8"))
+        mime.setData(kind, names[0].encode("utf-8"))
         mime.setText(names[0])
     return mime
+
+
+def animation_mime(names: Sequence[str]) -> QMimeData:
+    return _named_mime(ANIMATION_MIME, names)
 
 
 def music_mime(names: Sequence[str]) -> QMimeData:
-    mime = QMimeData()
-    if names:
-        mime.setData(MUSIC_MIME, names[0].encode("utf-8"))
-        mime.setText(names[0])
-    return mime
+    return _named_mime(MUSIC_MIME, names)
 
 
 class LibraryPanel(QWidget):
