@@ -11,10 +11,17 @@ Clip time: a clip plays `loops` passes of `duration_s` seconds each; within a pa
 runs at `speed` times its natural pace from its start, holding its last pose if the pass is
 longer (OTIO's source range and time scalar). Root travel (walk, run) accumulates over cycle
 passes and stays after the clip ends; the root's height returns to rest.
+
+Turns and postures (studio.engine.heading, docs/motions.md): a clip's `turn_deg` turns the
+figure over the clip, and a clip travels along the heading the figure has when it starts. A
+clip whose motion ends seated, lying or kneeling holds its last pose (root height and all)
+until the character's next clip that holds a leg joint at 2 starts, then cross-fades into it;
+upper-body clips in between play over the held pose by rank.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
@@ -23,9 +30,10 @@ from numpy.typing import NDArray
 
 from studio.engine import quaternion as quat
 from studio.engine.face_keys import face_weights
+from studio.engine.heading import Turn, turned_at_rad, turned_rad, yaw
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary, builtin_library
-from studio.engine.motion import LoopMode, Motion
+from studio.engine.motion import LoopMode, Motion, Posture
 from studio.engine.registration import registration_row
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project
@@ -37,6 +45,8 @@ BLEND_S = 0.2
 HOLD_GAP_S = 1.0
 """A clip followed within this gap by another on shared joints holds its last pose until the
 next one starts, and cross-fades into it (gesture keys in a phrase, walk then run)."""
+LEG_JOINTS = frozenset({"l_hip", "r_hip", "l_knee", "r_knee"})
+"""A clip holding one of these at 2 ends a held posture (the legs are needed to get up)."""
 
 
 def _smooth1(x: float) -> float:
@@ -65,6 +75,7 @@ class ClipPlan:
     rank: Float  # (J,) rank per skeleton joint; -inf where unused
     blend_s: float
     hold_s: float | None  # a successor starts this long after the end: hold, then cross-fade
+    travel_turn_rad: float = 0.0  # the turns done before the clip starts: it travels that way
 
     @property
     def end_s(self) -> float:
@@ -72,8 +83,18 @@ class ClipPlan:
 
     @property
     def active_until_s(self) -> float:
-        """When the clip's influence is gone: after its end, its hold and its ease-out."""
+        """When the clip's influence is gone: after its end, its hold and its ease-out
+        (never, for a posture held to the end of the project)."""
         return self.end_s + (self.hold_s or 0.0) + self.blend_s
+
+    def moving_spans(self) -> list[tuple[float, float]]:
+        """The spans in which the clip's contribution changes; during a hold it is still."""
+        if self.hold_s is None:
+            return [(self.start_s, self.active_until_s)]
+        spans = [(self.start_s, self.end_s)]
+        if math.isfinite(self.hold_s):
+            spans.append((self.end_s + self.hold_s, self.active_until_s))
+        return spans
 
     def motion_time(self, t: Float) -> tuple[Float, Float]:
         """(time into the motion, completed passes) at project times `t`."""
@@ -113,7 +134,10 @@ class ClipPlan:
             return out
         mt, k = self.motion_time(t[started])
         table = self.motion.table
-        offset = table.sample_translation(mt) - table.sample_translation(np.zeros(1))[0]
+        first = table.sample_translation(np.zeros(1))[0]
+        if self.motion.starts_in is not Posture.STANDING:
+            first = first * np.array([1.0, 0.0, 1.0])  # it starts low: its height as keyed
+        offset = table.sample_translation(mt) - first
         if self.motion.loop is LoopMode.CYCLE:
             offset = offset + k[:, None] * self.motion.advance_m
         out[started] = offset
@@ -127,6 +151,24 @@ class CharacterPlan:
     clips: list[ClipPlan]
     heading: Float = field(default_factory=lambda: quat.identity())
     layouts: dict[tuple[str, ...], Layout] = field(default_factory=dict)
+    turns: tuple[Turn, ...] = ()
+
+    @property
+    def heading_rad(self) -> float:
+        """The heading the character is placed with (before any turn)."""
+        return math.radians(self.character.heading_deg)
+
+    def facing(self, t: Float) -> Float:
+        """The figure's heading (F, 4) about +Y at times `t`: placement plus turns done."""
+        if not self.turns:
+            return self.heading
+        return yaw(self.heading_rad + turned_rad(self.turns, t))
+
+    def facing_at(self, t: float) -> Float:
+        """`facing` at one time (4,)."""
+        if not self.turns:
+            return self.heading
+        return yaw(self.heading_rad + turned_at_rad(self.turns, t))
 
 
 @dataclass(frozen=True)
@@ -162,6 +204,7 @@ class _Playing:
     speed: float = 1.0
     weight: float = 1.0
     priority: int = 0
+    turn_deg: float = 0.0
 
 
 def _motions(
@@ -177,7 +220,9 @@ def _motions(
             content = clip.content
             if isinstance(content, AnimationContent):
                 motion = library.get(content.animation)
-                playing = _Playing(content.speed, content.weight, content.priority)
+                playing = _Playing(
+                    content.speed, content.weight, content.priority, content.turn_deg
+                )
                 overrides = project.registration.get(content.animation)
             elif procedural is not None:
                 motion, playing, overrides = procedural(clip, character), _Playing(), None
@@ -186,6 +231,17 @@ def _motions(
             if motion is not None:
                 found.append((clip, motion, registration_row(motion, overrides), playing))
     return found
+
+
+def _posture_hold(
+    order: int, end_s: float, starts: list[tuple[float, set[str]]], legs: list[bool]
+) -> float:
+    """How long after `end_s` a held posture lasts: until the next clip that drives the legs
+    starts (infinite when none does)."""
+    for later in range(order + 1, len(starts)):
+        if legs[later]:
+            return max(0.0, starts[later][0] - end_s)
+    return math.inf
 
 
 def _compile(
@@ -203,6 +259,12 @@ def _compile(
     ]
     raw.sort(key=lambda r: schedule.clip_ranges[r[0].id].start_s)
     starts = [(schedule.clip_ranges[c.id].start_s, set(row)) for c, _, row, _ in raw]
+    legs = [any(row.get(j) == 2 for j in LEG_JOINTS) for _, _, row, _ in raw]
+    turns = tuple(
+        Turn(start, start + c.duration_s * c.loops, math.radians(playing.turn_deg))
+        for (start, _), (c, _, _, playing) in zip(starts, raw, strict=True)
+        if playing.turn_deg != 0.0 and c.duration_s is not None
+    )
     plans = []
     for order, (clip, motion, row, playing) in enumerate(raw):
         assert clip.duration_s is not None
@@ -212,7 +274,10 @@ def _compile(
         for j, value in row.items():
             if skeleton.has(j):
                 rank[skeleton.index(j)] = value * 1e9 + playing.priority * 1e4 + order
-        others = starts[:order] + starts[order + 1 :]
+        if motion.ends_in is not Posture.STANDING:
+            hold: float | None = _posture_hold(order, span.end_s, starts, legs)
+        else:
+            hold = _successor(span.end_s, set(row), starts[:order] + starts[order + 1 :])
         plans.append(
             ClipPlan(
                 clip.id,
@@ -226,11 +291,12 @@ def _compile(
                 np.array([k[1] for k in kept], np.int64),
                 rank,
                 max(1e-3, min(BLEND_S, 0.25 * span.duration_s)),
-                _successor(span.end_s, set(row), others),
+                hold,
+                turned_at_rad(turns, span.start_s),
             )
         )
     heading = quat.from_axis_angle((0.0, 1.0, 0.0), np.radians(character.heading_deg))
-    return CharacterPlan(character, skeleton, plans, heading)
+    return CharacterPlan(character, skeleton, plans, heading, turns=turns)
 
 
 class Evaluator:
@@ -271,11 +337,18 @@ class Evaluator:
             if p.motion.translation is None or p.start_s > t.max():
                 continue
             offset = p.root_offset(t)
-            travel[:, [0, 2]] += offset[:, [0, 2]]
-            travel[:, 1] += offset[:, 1] * p.influence(t)
-        rotations[:, 0] = quat.multiply(plan.heading, rotations[:, 0])
+            offset[:, 1] *= p.influence(t)
+            travel += _along_start_heading(p, offset)
+        rotations[:, 0] = quat.multiply(plan.facing(t), rotations[:, 0])
         world = np.asarray(plan.character.position, np.float64) + quat.rotate(plan.heading, travel)
         return PoseFrames(plan.skeleton, rotations, world)
+
+    def heading_deg(self, character_id: str, times: Float | float) -> Float:
+        """Which way the character faces at each of `times` (F,): degrees about +Y from +Z, its
+        placement's heading plus the turns its clips have done by then (not wrapped)."""
+        plan = self.plans[character_id]
+        t = np.atleast_1d(np.asarray(times, np.float64))
+        return np.degrees(plan.heading_rad + turned_rad(plan.turns, t))
 
     def _pose_at(self, plan: CharacterPlan, t: float) -> PoseFrames:
         """One frame, with plain-float time arithmetic: a few numpy calls per clip."""
@@ -303,9 +376,9 @@ class Evaluator:
         for p in plan.clips:
             if p.motion.translation is not None and t >= p.start_s:
                 offset = p.root_offset(np.array([t]))[0]
-                travel[[0, 2]] += offset[[0, 2]]
-                travel[1] += offset[1] * p.influence_at(t)
-        rotations[0, 0] = quat.multiply(plan.heading, rotations[0, 0])
+                offset[1] *= p.influence_at(t)
+                travel += _along_start_heading(p, offset)
+        rotations[0, 0] = quat.multiply(plan.facing_at(t), rotations[0, 0])
         world = np.asarray(plan.character.position, np.float64) + quat.rotate(plan.heading, travel)
         return PoseFrames(plan.skeleton, rotations, world[None, :])
 
@@ -314,6 +387,14 @@ class Evaluator:
 
 
 Layout = tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.int64], NDArray[np.bool_]]
+
+
+def _along_start_heading(p: ClipPlan, offset: Float) -> Float:
+    """A clip's root offset (..., 3) in the placement's frame: its travel goes along the
+    heading the figure had when the clip started (turns in it do not bend it)."""
+    if p.travel_turn_rad == 0.0:
+        return offset
+    return quat.rotate(yaw(p.travel_turn_rad), offset)
 
 
 def _layout(plan: CharacterPlan, active: tuple[ClipPlan, ...]) -> Layout:

@@ -33,6 +33,16 @@ class LoopMode(StrEnum):
     ONCE = "once"  # one pass is the whole event (sit down, bow); more loops replay it
 
 
+class Posture(StrEnum):
+    """The posture a motion starts or ends in. A clip ending in anything but standing holds its
+    last pose until a clip that drives the legs takes over (see studio.engine.evaluate)."""
+
+    STANDING = "standing"
+    SEATED = "seated"
+    LYING = "lying"
+    KNEELING = "kneeling"
+
+
 class KeyInterpolation(StrEnum):
     SMOOTH = "smooth"
     LINEAR = "linear"
@@ -72,6 +82,11 @@ class Motion:
     loa: int = 1
     source: str = "library"
     extra: Mapping[str, Any] = field(default_factory=dict)
+    ends_in: Posture = Posture.STANDING
+    """The posture of the last pose: a seated or lying end lasts after the clip."""
+    starts_in: Posture = Posture.STANDING
+    """The posture of the first pose: a motion that starts seated or lying (stand_up, sleep)
+    plays its root height as keyed, from the floor, instead of from standing height."""
 
     @property
     def joints(self) -> tuple[str, ...]:

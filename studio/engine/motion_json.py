@@ -3,14 +3,16 @@ docs/motions.md. `motion_from_json` checks every value and names what is wrong.
 
     {"format": "studio-motion", "version": 1, "name": "wave", "category": "gesture",
      "description": "...", "duration_s": 1.5, "loop": "repeat", "bounded": true,
-     "repeatable": true, "loa": 1,
+     "repeatable": true, "loa": 1, "ends_in": "standing", "starts_in": "standing",
      "registration": {"r_shoulder": 2, "r_elbow": 2, "r_wrist": 2},
      "rotations": {"r_elbow": {"times": [0, 0.75, 1.5], "euler_deg": [[0, 0, 0], ...],
                                "order": "XYZ", "interpolation": "smooth"}},
      "translation": {"times": [...], "values": [[x, y, z], ...]}}
 
 A joint's keys are either `euler_deg` (degrees, intrinsic rotations in `order`, default XYZ)
-or `axis_angle` (x, y, z, angle in radians: the VRML form importers write).
+or `axis_angle` (x, y, z, angle in radians: the VRML form importers write). `ends_in` and
+`starts_in` (standing, seated, lying or kneeling; default standing) name the posture of the last
+and first pose; they are written only when not standing.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from studio.engine.motion import (
     KeyInterpolation,
     LoopMode,
     Motion,
+    Posture,
     RotationCurve,
     TranslationCurve,
 )
@@ -128,6 +131,7 @@ def motion_from_json(data: Mapping[str, Any], source: str) -> Motion:
         registration[str(joint)] = int(value)
     for joint in rotations:
         registration.setdefault(joint, 1)
+    ends_in, starts_in = _posture(c, data, "ends_in"), _posture(c, data, "starts_in")
     translation = None
     if data.get("translation") is not None:
         spec = data["translation"]
@@ -148,7 +152,17 @@ def motion_from_json(data: Mapping[str, Any], source: str) -> Motion:
         loa=int(c.number(data.get("loa", 1), "loa", 1, 2)),
         source=source,
         extra={k: v for k, v in data.items() if k.startswith("x_")},
+        ends_in=ends_in,
+        starts_in=starts_in,
     )
+
+
+def _posture(c: _Checker, data: Mapping[str, Any], key: str) -> Posture:
+    try:
+        return Posture(data.get(key, Posture.STANDING.value))
+    except ValueError:
+        names = ", ".join(p.value for p in Posture)
+        raise c.fail(key, f"expected one of {names}, not {data.get(key)!r}") from None
 
 
 def motion_to_json(motion: Motion) -> dict[str, Any]:
@@ -175,6 +189,9 @@ def motion_to_json(motion: Motion) -> dict[str, Any]:
         "registration": dict(motion.registration),
         "rotations": rotations,
     }
+    for key, posture in (("ends_in", motion.ends_in), ("starts_in", motion.starts_in)):
+        if posture is not Posture.STANDING:
+            out[key] = posture.value
     if motion.translation is not None:
         out["translation"] = {
             "times": [round(float(t), 6) for t in motion.translation.times_s],

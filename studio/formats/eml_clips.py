@@ -51,6 +51,8 @@ ITEM_ELEMENT = {
 """The one element each track kind holds."""
 
 _CLIP_ATTRS = ("id", "time", "timeId")
+TURN_LIMIT_DEG = 3600.0
+"""The most an animation's `turn` may turn the figure, either way (ten whole turns)."""
 EMOTION_ELEMENT = "emotion-key"
 """Expression tracks also hold what a character feels, shown or not."""
 
@@ -112,7 +114,7 @@ class ClipReader:
         self.v.check_attributes(
             el,
             ("name", "time", "duration"),
-            (*_CLIP_ATTRS, "loops", "speed", "weight", "priority", "prop"),
+            (*_CLIP_ATTRS, "loops", "speed", "weight", "priority", "prop", "turn"),
         )
         name = el.get("name", "")
         if el.get("name") is not None and not name.strip():
@@ -120,13 +122,20 @@ class ClipReader:
         speed = self.v.number(el, "speed", 1.0, low=0.0, high=100.0, low_open=True)
         weight = self.v.number(el, "weight", 1.0, low=0.0, high=1.0)
         priority = self.v.integer(el, "priority", 0, low=-1000, high=1000)
+        turn = self.v.number(el, "turn", 0.0, low=-TURN_LIMIT_DEG, high=TURN_LIMIT_DEG)
         duration = self._required_duration(el)
         content = None
-        if speed is not None and weight is not None and priority is not None and name.strip():
+        if (
+            speed is not None
+            and weight is not None
+            and priority is not None
+            and turn is not None
+            and name.strip()
+        ):
             prop = el.get("prop")
             if prop is not None and prop not in {p.id for p in self.project.props}:
                 self.v.error(el, f"unknown prop '{prop}'", "prop")
-            content = AnimationContent(name, speed, weight, priority, prop)
+            content = AnimationContent(name, speed, weight, priority, prop, turn)
         if duration is None:
             return None
         return self._clip(el, content, duration)

@@ -143,6 +143,7 @@ def _clip(track_el: etree._Element, kind: TrackKind, clip: Clip) -> None:
         _set(el, "weight", _num(c.weight, 1.0))
         _set(el, "priority", None if c.priority == 0 else str(c.priority))
         _set(el, "prop", c.prop)
+        _set(el, "turn", _num(c.turn_deg, 0.0))
     elif isinstance(c, SpeechContent):
         _set(el, "audio", c.audio)
         write_markup(el, c.markup)

@@ -57,12 +57,14 @@ def humanoid_world(
 
 
 def _busy(ev: Evaluator, character_id: str, times: Float) -> NDArray[np.bool_]:
-    """The frames where some clip moves the character (outside them it holds still)."""
+    """The frames where some clip moves the character (outside them it holds still: a held
+    posture, a finished turn and travel stay as they were)."""
     busy = np.zeros(len(times), bool)
     for p in ev.plans[character_id].clips:
-        lo = np.searchsorted(times, p.start_s - 1e-6, side="left")
-        hi = np.searchsorted(times, p.active_until_s + 1e-6, side="right")
-        busy[lo:hi] = True
+        for start_s, end_s in p.moving_spans():
+            lo = np.searchsorted(times, start_s - 1e-6, side="left")
+            hi = np.searchsorted(times, end_s + 1e-6, side="right")
+            busy[lo:hi] = True
     return busy
 
 

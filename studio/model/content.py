@@ -28,6 +28,9 @@ class AnimationContent:
     priority: int = 0
     prop: str | None = None
     """The prop the action handles (pick up the cup), if any."""
+    turn_deg: float = 0.0
+    """How far the clip turns the whole figure about +Y (degrees, the sense of
+    `Character.heading_deg`), eased over its whole span (all loops); the turn stays after it."""
 
     @property
     def name(self) -> str:

@@ -39,6 +39,7 @@ NAMES = [
     "sleep",
     "look_around",
     "stand",
+    "turn",
 ]
 RATE_HZ = 60.0
 SK2 = Skeleton.standard(2)

@@ -51,6 +51,7 @@ def sit_down() -> Spec:
             repeatable=False,
             description="Lowers onto a chair behind: leans forward, ends with thighs level at 0.49 m.",
             at2=BODY,
+            ends_in="seated",
         ).keys(keys)
     )
 
@@ -59,6 +60,7 @@ def stand_up() -> Spec:
     spec = sit_down()
     spec.name = "stand_up"
     spec.description = "Rises from a chair: leans forward over the feet and straightens up."
+    spec.ends_in, spec.starts_in = "standing", "seated"
     spec.tracks = {j: e[::-1].copy() for j, e in spec.tracks.items()}
     return spec
 
@@ -129,6 +131,7 @@ def lie_down() -> Spec:
         repeatable=False,
         description="Squats, sits on the floor and rolls back to lie face up, head toward -Z.",
         at2=BODY,
+        ends_in="lying",
     ).keys(keys)
     spec.root = _lie_down_root
     return spec
@@ -158,6 +161,8 @@ def sleep() -> Spec:
         repeatable=True,
         description="Lies on the back, head turned aside, breathing slowly.",
         at2=BODY,
+        starts_in="lying",
+        ends_in="lying",
     ).keys(keys)
     spec.root = lambda m: np.tile(LYING_ROOT, (len(key_times(m.duration_s, CHECK_RATE_HZ)), 1))
     return spec

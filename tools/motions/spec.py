@@ -21,6 +21,9 @@ class Spec:
         self.description: str = meta.pop("description", "")
         self.at2: list[str] = list(meta.pop("at2", []))
         self.at1: list[str] = list(meta.pop("at1", []))
+        # Postures other than standing ("seated", "lying", "kneeling"): an end that lasts.
+        self.ends_in: str = meta.pop("ends_in", "standing")
+        self.starts_in: str = meta.pop("starts_in", "standing")
         self.t = key_times(duration_s)
         self.tracks: dict[str, Float] = {}
         self.root: Callable[[Motion], Float] | None = None
@@ -45,6 +48,8 @@ class Spec:
             "bounded": self.bounded,
             "repeatable": self.repeatable,
             "loa": 2 if lo2 else 1,
+            **({"ends_in": self.ends_in} if self.ends_in != "standing" else {}),
+            **({"starts_in": self.starts_in} if self.starts_in != "standing" else {}),
             "registration": registration,
             "rotations": {
                 j: {
