@@ -33,10 +33,11 @@ _LISTS += ("copulas", "ignored_adverbs", "nonprops")
 
 @dataclass(frozen=True)
 class VerbSense:
-    """What an action verb shows: a library animation and how it takes its objects."""
+    """What an action verb shows: a library animation and how it takes its objects, and the
+    face it puts on (smile, frown, laugh); a face-only verb has no animation."""
 
     lemma: str
-    animation: str
+    animation: str | None
     valency: int = 1
     path: str | None = None
     purpose: str | None = None
@@ -46,6 +47,10 @@ class VerbSense:
     needs: str | None = None
     """A path role ("on") without which the bare verb is not understood: "set it on the table"
     is a put, "set the table" is not."""
+    expression: Expression | None = None
+    """The facial expression the verb shows (smile: joy, frown: anger), if any."""
+    intensity: float | None = None
+    """How strongly (0..1) it shows `expression`; None: the lexicon's default intensity."""
 
 
 @dataclass(frozen=True)
@@ -95,6 +100,14 @@ class Lexicon:
             uses.insert(0, f"{head} ... {sense.needs} ...")
         return uses
 
+    def action(self, lemma: str, quoted: bool = False) -> VerbSense | None:
+        """The action `lemma` shows, or None. A verb that is also a communication verb ("cry")
+        is speech when a quoted line follows it ('Mary cried "Help!"': no crying motion) and
+        an action when none does ("Mary cried")."""
+        if quoted and lemma in self.communication:
+            return None
+        return self.verbs.get(lemma)
+
     def connective(self, phrase: str) -> bool:
         return phrase in self.connectives or phrase in self.unsupported_connectives
 
@@ -138,20 +151,51 @@ def guess_lemma(word: str) -> str:
     return w
 
 
+def _face(lemma: str, entry: Mapping[str, Any]) -> tuple[Expression | None, float | None]:
+    """A verb entry's expression and intensity, checked."""
+    name, intensity = entry.get("expression"), entry.get("intensity")
+    try:
+        expression = None if name is None else Expression(name)
+    except ValueError:
+        known = ", ".join(e.value for e in Expression)
+        raise UsageError(
+            f"lexicon: verb {lemma!r}: unknown expression {name!r} (known: {known})"
+        ) from None
+    if intensity is not None and (
+        isinstance(intensity, bool)
+        or not isinstance(intensity, int | float)
+        or not 0.0 <= intensity <= 1.0
+    ):
+        raise UsageError(f"lexicon: verb {lemma!r}: intensity {intensity!r} is not 0..1")
+    return expression, None if intensity is None else float(intensity)
+
+
+def _sense(lemma: str, entry: Mapping[str, Any]) -> VerbSense:
+    if "animation" not in entry:
+        raise UsageError(f"lexicon: verb {lemma!r} has no animation (null for a face-only verb)")
+    animation = entry["animation"]
+    expression, intensity = _face(lemma, entry)
+    if animation is None and expression is None:
+        raise UsageError(f"lexicon: verb {lemma!r} shows nothing (no animation, no expression)")
+    return VerbSense(
+        lemma,
+        None if animation is None else str(animation),
+        valency=int(entry.get("valency", 1)),
+        path=entry.get("path"),
+        purpose=entry.get("purpose"),
+        bounded=entry.get("bounded"),
+        repeatable=entry.get("repeatable"),
+        loops=int(entry.get("loops", 1)),
+        needs=entry.get("needs"),
+        expression=expression,
+        intensity=intensity,
+    )
+
+
 def _senses(raw: Mapping[str, Any]) -> dict[str, VerbSense]:
     senses: dict[str, VerbSense] = {}
     for lemma, entry in raw.items():
-        base = VerbSense(
-            lemma,
-            str(entry["animation"]),
-            int(entry.get("valency", 1)),
-            entry.get("path"),
-            entry.get("purpose"),
-            entry.get("bounded"),
-            entry.get("repeatable"),
-            int(entry.get("loops", 1)),
-            entry.get("needs"),
-        )
+        base = _sense(lemma, entry)
         for name in [lemma, *entry.get("synonyms", ())]:
             senses.setdefault(name, base if name == lemma else replace(base, lemma=name))
         senses[lemma] = base
