@@ -1,7 +1,9 @@
 """The media allocator of CONFUCIUS' Fig. 1: each event's content goes to animation (a body clip
 on the channel its registration row calls for), speech (the quoted line, with the voice its
-communication verb gives) or, optionally, narration; props go to the characters' space sites and
-locomotion gets the loops its path needs.
+communication verb gives, said to someone) or, optionally, narration. It works on the scene
+state (studio.composer.world): before each action the character stands up, walks up and turns
+as the action needs (studio.composer.approach, studio.composer.staging); props go to the
+characters' space sites and locomotion gets the passes its path needs.
 """
 
 from __future__ import annotations
@@ -9,13 +11,16 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from studio.composer.approach import MEET_M, Approacher
+from studio.composer.plan import Block, Chain, Item
 from studio.composer.put_on import WALK, Floor, PutOn, stage_put_on
 from studio.composer.semantics import Event, Interpreter, PropRef
-from studio.core.time import TimeExpr
+from studio.composer.staging import TURN, Stager
+from studio.composer.world import POSTURE_OF, RISES, STANDING, Figure, World, norm_deg
+from studio.engine.handover import Handover, plan_handover
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
@@ -23,16 +28,16 @@ from studio.engine.prop_motion import SET_DOWN
 from studio.engine.props import PropEntry, UnknownPropError, UnknownPurposeError, catalogue
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.sites import FAR_DISTANCE_M, NEAR_DISTANCE_M
-from studio.model.content import AnimationContent, ClipContent, SpeechContent
+from studio.model.content import AnimationContent, SpeechContent
 from studio.model.kinds import PropClass, TrackKind
 from studio.model.markup import Markup, MarkupElement, MarkupNode, layout
-from studio.model.project import Character, Clip, Project, Prop, track_id
+from studio.model.project import Character, Project, Prop, track_id
 from studio.model.schedule import estimate_word_times
 
-CHARACTER_SPACING_M = 1.2
 OVERSHOOT_PASSES = 0.2
 """How far past a goal's front (in passes) a walk to it may end, rather than stop a pass short."""
-"""New characters stand this far apart along +X, facing +Z."""
+FACE_S = 1.5
+"""How long a face verb ("smiled") holds the story before the next action."""
 HAND_ANIMATIONS = frozenset(
     {"pick_up", "put_down", "put_on", "give", "throw", "drink", "push", "pull"}
 )
@@ -48,83 +53,6 @@ def estimated_length(markup: Markup, character: Character) -> float:
     return times[-1][1] if times else 0.0
 
 
-@dataclass
-class Item:
-    """One clip to make: who, on which track, what, one pass's length and its loops."""
-
-    character: str
-    track: str
-    content: ClipContent
-    pass_s: float | None
-    loops: int = 1
-    loopable: bool = False
-    start_s: float = 0.0
-    words: str = ""
-    clip_id: str = ""
-
-    @property
-    def length_s(self) -> float:
-        return (self.pass_s or 0.0) * self.loops
-
-    @property
-    def end_s(self) -> float:
-        return self.start_s + self.length_s
-
-    def clip(self) -> Clip:
-        duration = None if isinstance(self.content, SpeechContent) else self.pass_s
-        return Clip(
-            self.clip_id, TimeExpr.at(round(self.start_s, 6)), self.content, duration, self.loops
-        )
-
-
-@dataclass
-class Block:
-    """What one clause shows: its clips, all starting together, and its emotion."""
-
-    event: Event
-    items: list[Item] = field(default_factory=list)
-    start_s: float = 0.0
-    links: list[tuple[Item, Item]] = field(default_factory=list)
-    """Clips of the block that follow one another (the walk to a table meets the put on it)."""
-
-    @property
-    def length_s(self) -> float:
-        """Until its last clip ends (a walk to a table, then the put on it, are one block)."""
-        return max((i.end_s - self.start_s for i in self.items), default=0.0)
-
-    @property
-    def end_s(self) -> float:
-        return self.start_s + self.length_s
-
-    def move(self, start_s: float) -> None:
-        for i in self.items:
-            i.start_s += start_s - self.start_s
-        self.start_s = start_s
-
-    def extend(self, length_s: float) -> bool:
-        """Loop the loopable clips to last at least `length_s`; False if none can."""
-        grown = False
-        for i in self.items:
-            if i.loopable and i.pass_s and i.length_s < length_s:
-                i.loops = math.ceil(length_s / i.pass_s - 1e-9)
-                grown = True
-        return grown
-
-
-@dataclass
-class Stage:
-    """Where everyone and everything is, as the allocator places them."""
-
-    characters: dict[str, Character]
-    new_characters: list[str] = field(default_factory=list)
-    props: dict[str, Prop] = field(default_factory=dict)
-    new_props: list[str] = field(default_factory=list)
-    held: dict[str, str] = field(default_factory=dict)
-    headings: dict[str, float] = field(default_factory=dict)
-    ground: dict[str, np.ndarray] = field(default_factory=dict)
-    """Where a character stands after the walks to goals (and to surfaces) allocated so far."""
-
-
 class Allocator:
     def __init__(
         self,
@@ -136,59 +64,234 @@ class Allocator:
     ) -> None:
         self.project, self.interp, self.library = project, interp, library
         self.speech_length, self.notes = speech_length, notes
-        self.stage = Stage({c.id: c for c in project.characters})
-        self.stage.props = {p.id: p for p in project.props}
+        self.world = World.of(project.characters, project.props)
+        self.stager = Stager(self.world, library, project.registration, notes, interp.problems)
+        self.approach = Approacher(self.stager, self.world)
+
+    @property
+    def stage(self) -> World:
+        return self.world
 
     # -- cast and props --------------------------------------------------------------------
     def character(self, ident: str) -> Character:
-        found = self.stage.characters.get(ident)
+        found = self.world.characters.get(ident)
         if found is None:
             member = next(c for c in self.interp.cast if c.id == ident)
-            xs = [c.position[0] for c in self.stage.characters.values()]
-            x = max(xs) + CHARACTER_SPACING_M if xs else 0.0
-            found = Character(ident, member.name, position=(round(x, 6), 0.0, 0.0))
-            self.stage.characters[ident] = found
-            self.stage.new_characters.append(ident)
+            found = Character(ident, member.name)
+            self.world.characters[ident] = found
+            self.world.new_characters.append(ident)
+            self.world.figures[ident] = Figure(ident, np.zeros(2), 0.0)
         return found
 
     def _forward(self, ident: str) -> np.ndarray:
-        heading = self.stage.headings.get(ident, self.character(ident).heading_deg)
-        rad = math.radians(heading)
-        return np.array([math.sin(rad), 0.0, math.cos(rad)])
+        f = self.world.figures[ident].forward
+        return np.array([f[0], 0.0, f[1]])
+
+    def _ground(self, agent: str) -> np.ndarray:
+        g = self.world.figures[agent].ground
+        return np.array([g[0], 0.0, g[1]])
 
     def place(self, ref: PropRef, ident: str, distance_m: float) -> Prop:
-        """The prop `ref`, put `distance_m` in front of the character if it is new, turned so
-        that the side it is used from (its user side: x_front, a desk's x_back) faces the
-        character: a chair's seat faces the sitter, a door's front the walker. A prop put where
-        the character stands (a house walked out of) faces the way the character does."""
-        if ref.id in self.stage.props:
-            return self.stage.props[ref.id]
+        """The prop `ref`, put `distance_m` in front of the character if it is new (kept on the
+        floor of the set the character is in), turned so that the side it is used from (its
+        user side: x_front, a desk's x_back) faces the character: a chair's seat faces the
+        sitter, a door's front the walker. A prop put where the character stands (a house
+        walked out of) faces the way the character does."""
+        if ref.id in self.world.props:
+            return self.world.props[ref.id]
         forward = self._forward(ident)
-        ground = np.array(self.character(ident).position) + forward * distance_m
+        fig = self.world.figures[ident]
+        if fig.set_id is not None and distance_m > 0:
+            distance_m = self._inside(fig.set_id, fig.ground, fig.forward, distance_m)
+        ground = self._ground(ident) + forward * distance_m
         x, _, z = (round(float(v), 6) for v in ground)
         toward = -forward if distance_m > 0 else forward
         heading = _facing(ref.kind, toward)
         prop = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, z), heading)
-        self.stage.props[ref.id] = prop
-        self.stage.new_props.append(ref.id)
+        self.world.props[ref.id] = prop
+        self.world.new_props.append(ref.id)
         return prop
 
+    def _inside(self, set_id: str, at: np.ndarray, forward: np.ndarray, distance_m: float) -> float:
+        """`distance_m`, shortened until a point that far ahead stands well inside the set."""
+        while (
+            distance_m > NEAR_DISTANCE_M
+            and self.world.set_containing(at + forward * (distance_m + 0.8)) != set_id
+        ):
+            distance_m -= 0.25
+        return distance_m
+
     # -- blocks ----------------------------------------------------------------------------
-    def block(self, e: Event) -> Block:
+    def block(self, e: Event, simultaneous: bool = False) -> Block:
+        """The clips of one clause; `simultaneous`: it happens during another ("while"), so
+        nobody walks up or turns first."""
         b = Block(e)
         for agent in e.agents:
             self.character(agent)
             if e.recipient:
                 self.character(e.recipient)
+            self.approach.place_new(agent, e)
+            if e.recipient:
+                self.approach.place_new(e.recipient, e, entering=False)
+            chain = Chain()
             if e.animation is not None:
-                item = self._animation(e, agent)
-                self._walked(e, agent, item)
-                staged = self._put_on(e, agent, item)
-                b.items.extend(staged)
-                b.links.extend(itertools.pairwise(staged))
+                for other in self._act(chain, e, agent, simultaneous):
+                    b.items.extend(other.items)
+                    b.links.extend(itertools.pairwise(other.items))
+            elif not simultaneous and e.recipient is not None:
+                them = self.world.figures[e.recipient]
+                self.stager.face(chain, agent, them.ground, e.recipient, e.clause.text)
+            action_s = chain.end_s
+            if e.animation is None and e.sense is not None:
+                chain.add(self._face_only(e, agent))
             if e.speech is not None:
-                b.items.append(self._speech(e, agent))
+                self._say(b, chain, e, agent, simultaneous)
+            b.items.extend(chain.items)
+            b.links.extend(itertools.pairwise(chain.items))
+            b.action_s = max(b.action_s, action_s)
+            self._remember(e, agent)
         return b
+
+    def _remember(self, e: Event, agent: str) -> None:
+        fig = self.world.figures[agent]
+        if e.recipient is not None and e.recipient != agent:
+            fig.partner = e.recipient
+            self.world.figures[e.recipient].partner = agent
+        if e.animation in POSTURE_OF:
+            fig.posture = POSTURE_OF[e.animation]
+        elif e.animation in RISES:
+            fig.posture, fig.seat = STANDING, None
+
+    def _face_only(self, e: Event, agent: str) -> Item:
+        """A face verb ("smiled") holds time on the face for a moment; it makes no clip."""
+        track = track_id(TrackKind.EXPRESSION, agent, None)
+        content = AnimationContent(e.sense.lemma if e.sense else "face")
+        return Item(agent, track, content, FACE_S, words=e.clause.text, virtual=True)
+
+    def _say(self, b: Block, chain: Chain, e: Event, agent: str, simultaneous: bool) -> None:
+        """The line, said to the one it is addressed to: the speaker turns to them first (if
+        standing), and they turn to the speaker while it starts."""
+        whom = self.approach.addressee(e, agent)
+        words = e.clause.text
+        if whom is not None and not simultaneous and e.animation is None:
+            self.stager.face(chain, agent, self.world.figures[whom].ground, whom, words)
+        line = self._speech(e, agent)
+        line.start_s = chain.end_s if e.animation is None else b.action_s
+        b.items.append(line)
+        if whom is not None:
+            fig, them = self.world.figures[agent], self.world.figures[whom]
+            fig.partner, them.partner = whom, agent
+        if whom is not None and not simultaneous:
+            listening = self.approach.listen(whom, agent, words)
+            for item in listening.items:
+                item.optional = True
+            b.items.extend(listening.items)
+            b.links.extend(itertools.pairwise(listening.items))
+
+    def _act(self, chain: Chain, e: Event, agent: str, simultaneous: bool) -> list[Chain]:
+        """The clause's action, after what it needs: standing up, walking up, turning; returns
+        the chains of others it makes act along (the receiver of a give)."""
+        assert e.animation is not None
+        motion = self.library[e.animation]
+        words = e.clause.text
+        travels = motion.loop is LoopMode.CYCLE and float(np.linalg.norm(motion.advance_m)) > 0
+        if not simultaneous and (travels or self.stager.needs_standing(e.animation)):
+            self.stager.rise(chain, agent, words)
+        if travels and not simultaneous and (e.goal is not None or e.path is not None):
+            if self.approach.locomote(chain, e, agent, e.animation):
+                return []
+            if e.goal is not None and self.approach.walk_to_prop(
+                chain, e, agent, e.animation, e.goal
+            ):
+                return []
+        if e.animation == TURN:
+            self._turn(chain, e, agent)
+            return []
+        handing = e.animation == "give" and e.recipient is not None and "receive" in self.library
+        if handing and not simultaneous:
+            assert e.recipient is not None
+            self.approach.meet(chain, e, agent, e.recipient, self._handover().distance_m, 0.02)
+        elif not simultaneous:
+            self._approach(chain, e, agent)
+        if e.animation == "sit_down" and not simultaneous:
+            if not self.approach.sit(chain, e, agent, self._sit_back_m()):
+                return []
+            item = self.stager.item(agent, "sit_down", words)
+            chain.add(item)
+            return []
+        item = self._animation(e, agent)
+        self._walked(e, agent, item)
+        for staged in self._put_on(e, agent, item):
+            chain.add(staged)
+        if handing and isinstance(item.content, AnimationContent) and item.content.prop:
+            assert e.recipient is not None
+            return [self._receive(e, agent, e.recipient, item)]
+        return []
+
+    def _turn(self, chain: Chain, e: Event, agent: str) -> None:
+        """ "Turned to her": the turn is the facing itself; "turned around": half a turn."""
+        fig = self.world.figures[agent]
+        if e.recipient is not None and e.recipient != agent:
+            them = self.world.figures[e.recipient]
+            self.stager.face(chain, agent, them.ground, e.recipient, e.clause.text, min_deg=5.0)
+        elif e.goal is not None and e.goal.id in self.world.props:
+            where = self.world.prop_ground(e.goal.id)
+            self.stager.face(chain, agent, where, e.goal.id, e.clause.text, min_deg=5.0)
+        else:
+            self.stager.turn_to(chain, agent, fig.heading_deg + 180.0, e.clause.text)
+
+    def drop(self, b: Block, item: Item) -> None:
+        """Leave a courtesy clip out of its block (and undo the turn it made in the world)."""
+        b.items.remove(item)
+        b.links = [link for link in b.links if item not in link]
+        content = item.content
+        if isinstance(content, AnimationContent) and content.turn_deg:
+            fig = self.world.figures[item.character]
+            fig.heading_deg = norm_deg(fig.heading_deg - content.turn_deg)
+
+    def _handover(self) -> Handover:
+        skeleton = Skeleton.standard(2)
+        return plan_handover(skeleton, skeleton, self.library)
+
+    def _receive(self, e: Event, giver: str, taker: str, give: Item) -> Chain:
+        """The receiver turns to the giver and takes the prop where and when it is let go."""
+        chain = Chain()
+        them = self.world.figures[giver]
+        self.stager.face(chain, taker, them.ground, giver, e.clause.text, min_deg=2.0)
+        assert isinstance(give.content, AnimationContent) and give.content.prop is not None
+        receive = self.stager.item(taker, "receive", e.clause.text, prop=give.content.prop)
+        receive.start_s = give.start_s + self._handover().receive_offset_s
+        if receive.start_s < chain.end_s:
+            self.interp.problems.append(
+                f"'{e.clause.text}': {taker} is still turning when {giver} lets go"
+            )
+        chain.items.append(receive)
+        self.world.held[taker] = give.content.prop
+        self.notes.append(f"{taker} takes {give.content.prop} from {giver}")
+        return chain
+
+    def _approach(self, chain: Chain, e: Event, agent: str) -> None:
+        """Walk up to the person or prop the action is done to, and face it."""
+        assert e.animation is not None
+        words = e.clause.text
+        if e.recipient is not None and e.recipient != agent:
+            distance = MEET_M.get(e.animation)
+            if distance is not None:
+                self.approach.meet(chain, e, agent, e.recipient, distance)
+            else:
+                them = self.world.figures[e.recipient]
+                self.stager.face(chain, agent, them.ground, e.recipient, words)
+        elif (
+            e.prop is not None
+            and e.animation != "sit_down"
+            and self.world.holder(e.prop.id) != agent
+        ):
+            self.approach.near(chain, e, agent, e.prop)
+
+    def _sit_back_m(self) -> float:
+        """How far behind the feet the sit-down puts the hip (its root travel)."""
+        motion = self.library["sit_down"]
+        return float(-motion.advance_m[2]) if motion.advance_m[2] < 0 else 0.4
 
     def _animation(self, e: Event, agent: str) -> Item:
         assert e.animation is not None
@@ -203,11 +306,11 @@ class Allocator:
         if e.prop is not None:
             prop = self._handled(e, agent, e.prop)
         elif e.animation in HAND_ANIMATIONS:
-            prop = self.stage.held.get(agent)
+            prop = self.world.held.get(agent)
         if prop is not None and e.animation in RELEASES:
-            self.stage.held.pop(agent, None)
+            self.world.held.pop(agent, None)
         elif prop is not None and e.animation in ("pick_up", "drink"):
-            self.stage.held[agent] = prop
+            self.world.held[agent] = prop
         content = AnimationContent(
             e.animation, prop=prop if e.animation in HAND_ANIMATIONS else None
         )
@@ -217,13 +320,15 @@ class Allocator:
 
     # -- putting a held prop on another -------------------------------------------------------
     def _walked(self, e: Event, agent: str, item: Item) -> None:
-        """A walk to a goal moves where the character stands, for a later put on a surface."""
+        """A walk moves where the character stands, for what it does next."""
         content = item.content
         assert isinstance(content, AnimationContent)
         motion = self.library[content.animation]
-        if e.goal is not None and motion.loop is LoopMode.CYCLE:
+        if motion.loop is LoopMode.CYCLE:
             travel = item.loops * float(np.linalg.norm(motion.advance_m))
-            self.stage.ground[agent] = self._ground(agent) + self._forward(agent) * travel
+            fig = self.world.figures[agent]
+            fig.ground = fig.ground + fig.forward * travel
+            fig.set_id = self.world.set_containing(fig.ground)
 
     def _put_on(self, e: Event, agent: str, item: Item) -> list[Item]:
         """`item`, and the walk before it, as staged to put its prop on `e.surface`."""
@@ -248,24 +353,23 @@ class Allocator:
             walk = self._walk_item(e, agent, staged.walk_passes)
             item.start_s = walk.end_s
             items.insert(0, walk)
-            self.stage.ground[agent] = (
-                self._ground(agent) + self._forward(agent) * walk.loops * self._stride()
-            )
+            fig = self.world.figures[agent]
+            fig.ground = fig.ground + fig.forward * walk.loops * self._stride()
         self._report_put_on(e, agent, surface, content.prop, staged)
         return items
 
     def _stage_put_on(self, agent: str, surface: PropRef, held: str) -> PutOn:
         character = self.character(agent)
-        placed = self.stage.props.get(surface.id)
-        held_prop = self.stage.props.get(held)
+        placed = self.world.props.get(surface.id)
+        held_prop = self.world.props.get(held)
         floor = [
             Floor(np.array(p.position), _radius(p.kind))
-            for p in self.stage.props.values()
+            for p in self.world.props.values()
             if p.id != surface.id and p.position[1] < 1e-6
         ]
         staged = stage_put_on(
             ground_m=self._ground(agent),
-            heading_deg=self.stage.headings.get(agent, character.heading_deg),
+            heading_deg=self.world.figures[agent].heading_deg,
             surface=catalogue().resolve(surface.kind).entry,
             surface_at=None if placed is None else np.array(placed.position),
             held=None if held_prop is None else _entry_or_none(held_prop.kind),
@@ -280,8 +384,8 @@ class Allocator:
             prop = Prop(
                 surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z), heading
             )
-            self.stage.props[surface.id] = prop
-            self.stage.new_props.append(surface.id)
+            self.world.props[surface.id] = prop
+            self.world.new_props.append(surface.id)
         return staged
 
     def _report_put_on(
@@ -298,10 +402,6 @@ class Allocator:
                 f"'{e.clause.text}': {agent} cannot reach over {surface.id} from where"
                 f" {agent} stands; {held} may land beside it"
             )
-
-    def _ground(self, agent: str) -> np.ndarray:
-        found = self.stage.ground.get(agent)
-        return np.array(self.character(agent).position) if found is None else found
 
     def _stride(self) -> float:
         return float(np.linalg.norm(self.library[WALK].advance_m))
@@ -338,7 +438,7 @@ class Allocator:
         entry = catalogue().resolve(goal.kind).entry
         front = float(entry.site("x_front")[2])
         inside = float(entry.site("x_in")[2]) if "x_in" in entry.space_sites else 0.0
-        is_new = goal.id not in self.stage.props
+        is_new = goal.id not in self.world.props
         if e.path == "out_of":
             self.place(goal, agent, -inside)
             distance = front - inside + NEAR_DISTANCE_M
@@ -358,11 +458,8 @@ class Allocator:
             return loops
         else:
             prop = self.place(goal, agent, FAR_DISTANCE_M + front)
-            here = np.array(self.character(agent).position)
             there = np.array(prop.position)
-            if not is_new:
-                self._face(agent, there - here)
-            gap = float(np.linalg.norm((there - here)[[0, 2]]))
+            gap = float(np.linalg.norm((there - self._ground(agent))[[0, 2]]))
             distance = gap - (inside if e.path == "into" else front)
         # Whole passes that stop short of the goal rather than walk into it (at most a fifth of
         # a pass beyond its front).
@@ -373,13 +470,6 @@ class Allocator:
         )
         self.notes.append(f"{agent} walks {distance:.1f} m {e.path} {goal.id}: {loops} passes")
         return loops
-
-    def _face(self, agent: str, toward: np.ndarray) -> None:
-        if float(np.hypot(toward[0], toward[2])) < 1e-6:
-            return
-        heading = round(math.degrees(math.atan2(toward[0], toward[2])), 3)
-        if abs(heading - self.character(agent).heading_deg) > 0.5:
-            self.stage.headings[agent] = heading
 
     def _speech(self, e: Event, agent: str) -> Item:
         assert e.speech is not None

@@ -9,13 +9,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from studio.composer.allocate import Allocator, Block, Item, SpeechLength, estimated_length
+from studio.composer.allocate import Allocator, SpeechLength, estimated_length
 from studio.composer.lexicon import Lexicon, default_lexicon
 from studio.composer.parse import Analyser, Sentence
+from studio.composer.plan import Block, Item
 from studio.composer.semantics import Interpreter
 from studio.core.ids import next_id, unique_id
 from studio.core.time import TimeExpr, TimeRange
-from studio.edit import AddCharacter, AddProp, AddRelation, InsertClip, Macro, SetCharacterField
+from studio.edit import AddCharacter, AddProp, AddRelation, InsertClip, Macro
 from studio.edit.base import Change, Command, change
 from studio.edit.keys import SetKey
 from studio.engine.library import MotionLibrary, builtin_library
@@ -28,6 +29,9 @@ from studio.model.project import Character, ExpressionKey, Project, Relation, tr
 from studio.model.schedule import resolve
 
 R = AllenRelation
+SEQUENTIAL = frozenset({R.MEETS, R.PRECEDES, R.MET_BY, R.PRECEDED_BY})
+"""Relations of clauses that happen one after the other; in the others (while, until, when)
+they overlap, so nobody walks up or turns first."""
 GAP_S = 0.5
 """Between events that only follow one another ("before", "after", "later")."""
 LEAD_S = 0.3
@@ -135,10 +139,12 @@ class Composer:
     def sentence(self, s: Sentence, cursor_s: float) -> float:
         events = self.interp.sentence(s).events
         blocks: list[Block | None] = [None] * len(events)
+        links = {link.b: link for link in s.links}
         for k in self._happening_order(s):
             e = events[k]
-            blocks[k] = self.alloc.block(e) if e is not None else None
-        links = {link.b: link for link in s.links}
+            link = links.get(k)
+            together = link is not None and self._relation(link.connective) not in SEQUENTIAL
+            blocks[k] = self.alloc.block(e, together) if e is not None else None
         done: list[Block] = []
         for k, b in enumerate(blocks):
             if b is None:
@@ -158,8 +164,8 @@ class Composer:
         for k, b in enumerate(blocks):
             link = links.get(k)
             a = blocks[link.a] if link is not None else None
-            if b is not None and a is not None and a.items and b.items:
-                self.relations.append((a.items[0], b.items[0]))
+            if b is not None and a is not None and a.items and b.items and link is not None:
+                self.relations.append(_related_pair(a, b, self._relation(link.connective)))
         self.groups.append((s, done))
         return max(cursor_s, *(b.end_s for b in done))
 
@@ -215,8 +221,10 @@ class Composer:
                 self.relations += [(first[0], other) for other in first[1:]]
             self._emotion(b)
         if previous:
-            last = max((i for x in previous for i in x.items), key=lambda i: i.end_s, default=None)
-            head = min((i for x in blocks for i in x.items), key=lambda i: i.start_s, default=None)
+            done = (i for x in previous for i in x.items if not i.virtual)
+            last = max(done, key=lambda i: i.end_s, default=None)
+            new = (i for x in blocks for i in x.items if not i.virtual)
+            head = min(new, key=lambda i: i.start_s, default=None)
             if last is not None and head is not None:
                 self.relations.append((last, head))
 
@@ -226,6 +234,9 @@ class Composer:
             if not clash:
                 return
             item, other, joint = clash[0]
+            if item.optional:
+                self.alloc.drop(b, item)
+                continue
             self.interp.problems.append(
                 f"'{item.words}' cannot play with '{other.words}': {item.content.name} and"
                 f" {other.content.name} both hold {joint}; sequenced after it"
@@ -253,12 +264,14 @@ class Composer:
         expression, weight = e.emotion
         for agent in e.agents:
             track = track_id(TrackKind.EXPRESSION, agent, None)
-            at = TimeExpr.at(round(b.start_s, 6))
+            at = TimeExpr.at(round(b.start_s + b.action_s, 6))
             self.keys.append((track, ExpressionKey(at, expression, weight, Interpolation.SMOOTH)))
             if e.manner and b.length_s > 0:
                 end = TimeExpr.at(round(b.end_s, 6))
                 self.keys.append((track, ExpressionKey(end, expression, 0.0, Interpolation.SMOOTH)))
-            self.notes.append(f"{agent} shows {expression.value} ({weight:g}) at {b.start_s:.2f} s")
+            self.notes.append(
+                f"{agent} shows {expression.value} ({weight:g}) at {b.start_s + b.action_s:.2f} s"
+            )
 
     def narrate(self) -> None:
         taken = {c for c in self.alloc.stage.characters} | self.interp.taken
@@ -283,11 +296,12 @@ class Composer:
     def commands(self) -> tuple[list[Command], list[ComposedClip]]:
         stage = self.alloc.stage
         cmds: list[Command] = [AddCharacter(stage.characters[c]) for c in stage.new_characters]
-        cmds += [SetCharacterField(c, "heading_deg", h) for c, h in sorted(stage.headings.items())]
         cmds += [AddProp(stage.props[p]) for p in stage.new_props]
         taken = set(self.interp.taken)
         made = []
         for item in self.placed:
+            if item.virtual:
+                continue
             kind = TrackKind.SPEECH if isinstance(item.content, SpeechContent) else TrackKind.BODY
             item.clip_id = next_id(ID_PREFIX[kind], taken)
             taken.add(item.clip_id)
@@ -295,11 +309,23 @@ class Composer:
             made.append(ComposedClip(item.clip_id, item.track, item.content.name, item.words))
         cmds += [SetKey(t, k) for t, k in self.keys]
         for a, b in self.relations:
-            if a.clip_id != b.clip_id:
+            if a.clip_id != b.clip_id and not a.virtual and not b.virtual:
                 rel = relation_between(_range(a), _range(b))
                 cmds.append(AddRelation(Relation(a.clip_id, b.clip_id, rel)))
         cmds += [SetMeta(WORDS_META + c.clip_id, c.words) for c in made if c.words]
         return cmds, made
+
+
+def _related_pair(a: Block, b: Block, rel: AllenRelation) -> tuple[Item, Item]:
+    """The clips that carry a clause relation: for one event after another, the last clip of
+    the first (the sit after the walk in) and the first of the second; else the first of each."""
+    real_a = [i for i in a.items if not i.virtual] or a.items
+    real_b = [i for i in b.items if not i.virtual] or b.items
+    if rel in (R.MEETS, R.PRECEDES):
+        return max(real_a, key=lambda i: i.end_s), min(real_b, key=lambda i: i.start_s)
+    if rel in (R.MET_BY, R.PRECEDED_BY):
+        return min(real_a, key=lambda i: i.start_s), max(real_b, key=lambda i: i.end_s)
+    return real_a[0], real_b[0]
 
 
 def _without_quotes(s: Sentence) -> str:
@@ -333,6 +359,6 @@ def compose(
     if narrate and composer.groups:
         composer.narrate()
     cmds, made = composer.commands()
-    macro = Macro(f"Compose: {text.strip()[:40]}", cmds if made else [])
+    macro = Macro(f"Compose: {text.strip()[:40]}", cmds if made or composer.keys else [])
     understood = [f"{c.words}: {c.name} on {c.track} ({c.clip_id})" for c in made] + composer.notes
     return Composition(macro, understood, composer.interp.problems, made)

@@ -26,6 +26,12 @@ MEASURE_MAX_LOOPS = 10
 MEASURE_MAX_S = 20.0
 
 
+def guess_gender(name: str) -> str:
+    """A first guess at the gender of a name the lexicon does not list: names ending in -a are
+    mostly women's (Priya, Olga); otherwise unknown until a pronoun tells."""
+    return "f" if len(name) > 2 and name.endswith("a") else "?"
+
+
 @dataclass
 class CastMember:
     id: str
@@ -96,7 +102,7 @@ class Interpreter:
                 return c.id
         ident = unique_id(slug(m.word, "actor"), self.taken)
         self.taken.add(ident)
-        gender = self.lex.names.get(low, "?")
+        gender = self.lex.names.get(low) or guess_gender(low)
         self.cast.append(CastMember(ident, m.word, gender, True, len(self.cast)))
         self._touch(ident)
         return ident
@@ -105,19 +111,30 @@ class Interpreter:
         self.recent = [ident, *[r for r in self.recent if r != ident]]
 
     def _pronoun(self, low: str) -> str | None:
+        """The character a pronoun means: the most recent one of its gender, else the most
+        recent one whose gender is not known yet (who is then taken to have that gender:
+        "Omar waved at Priya. She smiled. He ..." — she is Priya, he is Omar)."""
         gender = self.lex.pronouns.get(low, "any")
         if gender == "plural":
             return None
         by_id = {c.id: c for c in self.cast}
-        for ident in self.recent:
-            if gender == "any" or by_id[ident].gender in (gender, "?"):
-                self._touch(ident)
-                return ident
+        for wanted in (gender, "?"):
+            for ident in self.recent:
+                if gender == "any" or by_id[ident].gender == wanted:
+                    if wanted == "?" and gender in ("m", "f"):
+                        by_id[ident].gender = gender
+                    self._touch(ident)
+                    return ident
         return self.recent[0] if self.recent else None
 
     def agents(self, c: Clause) -> list[str]:
         if any(m.pronoun and self.lex.pronouns.get(m.word.lower()) == "plural" for m in c.subjects):
-            return list(self.last_agents)
+            # "they": the group that last acted together, else the two last mentioned.
+            if len(self.last_agents) > 1 or len(self.recent) < 2:
+                return list(self.last_agents)
+            return sorted(
+                self.recent[:2], key=lambda r: next(m.index for m in self.cast if m.id == r)
+            )
         found = [a for a in (self.character(m) for m in c.subjects) if a is not None]
         return found or list(self.last_agents)
 
@@ -204,7 +221,7 @@ class Interpreter:
         if c.quote is not None:
             e.speech = c.quote
             e.voice = dict(self.lex.communication.get(verb, {}))
-        sense = self.lex.verbs.get(verb)
+        sense = self.lex.action(verb, c.quote is not None)
         if sense is not None and sense.needs is not None and sense.needs not in dict(c.paths):
             # "set the table" is not "set the cup on the table".
             self._unknown(c)
@@ -247,6 +264,14 @@ class Interpreter:
     def _action(self, e: Event, sense: VerbSense) -> None:
         c = e.clause
         e.sense, e.animation = sense, sense.animation
+        if sense.expression is not None and e.emotion is None:
+            # "smiled", "laughed": the verb's own feeling, unless an adverb names another.
+            e.emotion = (sense.expression, sense.intensity or self.lex.default_intensity)
+        if sense.animation is None:
+            if c.persons:
+                e.recipient = self.character(c.persons[0])
+                self.last_agents = e.agents
+            return
         places = [np for role, np in c.paths if role in ("at", "on")]
         if sense.animation in SET_DOWN:
             places = self._surface(e, c, places)
@@ -257,6 +282,8 @@ class Interpreter:
             nps = nps[1:]
         if goals:
             e.path, e.goal = goals[0][0], self.prop(goals[0][1])
+        elif sense.path is not None and sense.valency == 1:
+            e.path = sense.path  # "came in": into the place the story is in
         if nps:
             e.prop = self.prop(nps[0])
         if c.persons:
@@ -275,6 +302,7 @@ class Interpreter:
 
     def _loops(self, e: Event, sense: VerbSense) -> int:
         c = e.clause
+        assert sense.animation is not None
         motion = self.library[sense.animation]
         bounded = motion.bounded if sense.bounded is None else sense.bounded
         repeatable = motion.repeatable if sense.repeatable is None else sense.repeatable

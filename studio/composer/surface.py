@@ -53,7 +53,19 @@ def _quote_ends_sentence(tokens: list[Token], i: int) -> bool:
     following = tokens[i + 1 : i + 3]
     if not following or following[0].kind != "word" or not following[0].text[:1].isupper():
         return False
+    if _own_line_follows(tokens, i + 1):
+        return True  # `"Are you busy?" She replied "Not at all."`: she says a line of her own
     return not any(f.low in _SAID for f in following)
+
+
+def _own_line_follows(tokens: list[Token], i: int) -> bool:
+    """Whether another quoted line comes before the end of the sentence starting at token i."""
+    for t in tokens[i:]:
+        if t.kind == "quote":
+            return True
+        if t.kind == "punct" and t.text in SENTENCE_END:
+            return False
+    return False
 
 
 def split_sentences(tokens: list[Token]) -> list[list[Token]]:

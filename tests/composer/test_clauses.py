@@ -384,10 +384,11 @@ def test_a_connective_it_cannot_show_is_reported_with_its_clause(
 
 
 def test_an_unknown_verb_after_and_is_reported_as_a_verb() -> None:
-    text = "John looked at Mary and smiled."
+    text = "John looked at Mary and flibbered."
     p, c = composed(text)
-    assert clips(p) == [("john/head", "look_around")]
-    assert any("unknown verb" in m and "'smiled'" in m for m in c.problems)
+    # He turns to her first (she stands beside him), then looks.
+    assert clips(p) == [("john/lower_body", "turn"), ("john/head", "look")]
+    assert any("unknown verb" in m and "'flibbered'" in m for m in c.problems)
     nothing_dropped(text, c)
 
 

@@ -1,0 +1,416 @@
+"""Approaches: what a character does before an action so that it is in a suitable position
+(seed 000, 4.3–4.4) — entering a set through its door, sitting on a seat (walk to its front,
+turn, sit), meeting someone at a conversational, hugging or handing-over distance face to face,
+going to a prop until it is within reach, facing whom it waves at or talks to — and the
+listener who turns to the speaker. Each plans clips with studio.composer.staging's primitives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from studio.composer.plan import Chain
+from studio.composer.semantics import Event, PropRef
+from studio.composer.staging import Stager
+from studio.composer.world import (
+    SEATED,
+    STANDING,
+    Figure,
+    Float,
+    World,
+    entry_or_none,
+    forward_of,
+    norm_deg,
+    rotate,
+)
+from studio.core.ids import next_id
+from studio.engine.props import catalogue
+from studio.engine.sites import FAR_DISTANCE_M, NEAR_DISTANCE_M
+from studio.model.kinds import PropClass
+from studio.model.project import Prop
+
+CONVERSATION_M = 1.4
+"""How far apart two people stand to talk (ground points)."""
+CONVERSATION_SPREAD_DEG = 38.0
+"""Someone joining a person stands this far round from where that person faces: both can see
+each other and a camera in front sees both."""
+MEET_M = {"hug": 0.42, "kiss": 0.45, "push": 0.6, "pull": 0.6, "kick": 0.75, "knock": 0.6}
+"""Ground distance to a person for actions that touch them."""
+SEATS = frozenset({"chair"})
+TABLES = frozenset({"table", "desk"})
+SET_GAP_M = 10.0
+"""Sets the story adds after the first stand side by side along +X, this far apart."""
+GENERIC_PLACES = frozenset({"room", "place", "house", "home", "building", "inside"})
+DOORS = frozenset({"door", "doorway", "exit", "entrance", "gate"})
+OFFSTAGE_M = np.array([-3.5, -3.5])
+"""Where someone comes in from when the story names no set, from the middle of the others."""
+
+
+class Approacher:
+    """Plans the approach clips of events on the world, through a Stager."""
+
+    def __init__(self, stager: Stager, world: World) -> None:
+        self.stager, self.world = stager, world
+        self.seats_at: dict[str, int] = {}
+        self.aliases: dict[str, str] = {}
+        """A place or door the story names again ("the room" for the kitchen one is in), by
+        the id the interpreter gave it, to the set it means."""
+
+    @property
+    def notes(self) -> list[str]:
+        return self.stager.notes
+
+    @property
+    def problems(self) -> list[str]:
+        return self.stager.problems
+
+    # -- sets ------------------------------------------------------------------------------
+    def set_for(self, ref: PropRef, agent: str, path: str | None) -> str | None:
+        """The set a place word means: the one the character is in for "left the room", the
+        story's current one for "the room" again, else the set `ref` names (added now)."""
+        if ref.id in self.aliases:
+            return self.aliases[ref.id]
+        entry = entry_or_none(ref.kind)
+        if entry is None or not entry.is_set:
+            return None
+        fig = self.world.figures.get(agent)
+        here = fig.set_id if fig is not None else None
+        if ref.id in self.world.props:
+            return ref.id
+        generic = ref.name in GENERIC_PLACES or ref.kind in GENERIC_PLACES
+        if path == "out_of" and here is not None:
+            self.aliases[ref.id] = here
+            return here
+        if generic and self.world.current_set is not None:
+            self.aliases[ref.id] = self.world.current_set
+            return self.world.current_set
+        return self.add_set(ref)
+
+    def add_set(self, ref: PropRef) -> str:
+        xs = [self.world.props[s].position[0] for s in self.world.sets]
+        x = max(xs) + SET_GAP_M if xs else 0.0
+        self.world.props[ref.id] = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, 0.0))
+        self.world.new_props.append(ref.id)
+        self.world.sets.append(ref.id)
+        self.notes.append(f"the scene is in {ref.id} ({ref.kind}) from here on")
+        return ref.id
+
+    def is_door(self, ref: PropRef | None, agent: str) -> str | None:
+        """The set whose doorway "the door" means (the character's, or the story's), if any."""
+        if ref is None or ref.kind not in DOORS or ref.id in self.world.props:
+            return None
+        fig = self.world.figures.get(agent)
+        here = (fig.set_id if fig is not None else None) or self.world.current_set
+        if here is not None and self.world.set_site(here, "x_door") is not None:
+            return here
+        return None
+
+    # -- the first place of a figure --------------------------------------------------------
+    def place_new(self, agent: str, e: Event, entering: bool = True) -> None:
+        """Decide where a character the story has just brought in starts: outside the door of
+        the set it walks into (`entering`: the event is its own), else at a free spot of the
+        current set (or in a line-up)."""
+        fig = self.world.figures[agent]
+        if fig.placed:
+            return
+        target = None
+        if entering and e.path == "into" and e.animation in ("walk", "run"):
+            target = self.set_for(e.goal, agent, e.path) if e.goal else self.world.current_set
+        if target is None and entering and e.path == "into" and e.animation in ("walk", "run"):
+            # "Tom came in" with no place named: from off stage, behind the others.
+            fig.ground = self._offstage(agent)
+            fig.heading_deg = fig.bearing(self._centre(agent))
+            fig.set_id = None
+        elif target is not None:
+            outside = self.world.set_site(target, "x_outside")
+            door = self.world.set_site(target, "x_door")
+            assert outside is not None and door is not None
+            fig.ground = outside
+            fig.heading_deg = Figure(agent, outside, 0.0).bearing(door)
+            fig.set_id = None
+        else:
+            fig.ground, fig.heading_deg = self.stager.free_spot(self.world.current_set, agent)
+            fig.set_id = self.world.set_containing(fig.ground)
+            others = self.world.others_in(fig.set_id, agent)
+            if others:
+                fig.heading_deg = fig.bearing(np.mean([o.ground for o in others], axis=0))
+        fig.placed = True
+        character = self.world.characters[agent]
+        x, z = (round(float(v), 6) for v in fig.ground)
+        character.position = (x, 0.0, z)
+        character.heading_deg = norm_deg(fig.heading_deg)
+
+    # -- locomotion ------------------------------------------------------------------------
+    def locomote(self, chain: Chain, e: Event, agent: str, motion: str) -> bool:
+        """Plan a walk or run with a place to go; False if it has none (walk ahead)."""
+        words = e.clause.text
+        fig = self.world.figures[agent]
+        door_set = self.is_door(e.goal, agent)
+        if door_set is not None and e.goal is not None:
+            self.aliases[e.goal.id] = door_set
+            door = self.world.set_site(door_set, "x_door")
+            assert door is not None
+            self.stager.walk_to(chain, agent, door, words, motion=motion)
+            self.notes.append(f"{agent} goes to the doorway of {door_set}")
+            return True
+        target = None
+        if e.goal is not None:
+            target = self.set_for(e.goal, agent, e.path)
+        elif e.path in ("into", "out_of"):
+            target = fig.set_id if e.path == "out_of" else self.world.current_set
+        if target is None and e.path in ("into", "out_of") and e.goal is None:
+            self._open_stage(chain, agent, e.path, words, motion)
+            return True
+        if target is None:
+            return False
+        if e.path == "out_of" or (e.path is None and fig.set_id == target):
+            self._leave(chain, agent, target, words, motion)
+        else:
+            self._enter(chain, agent, target, words, motion)
+        return True
+
+    def _centre(self, agent: str) -> Float:
+        others = [f.ground for f in self.world.figures.values() if f.placed and f.id != agent]
+        return np.mean(others, axis=0) if others else np.zeros(2)
+
+    def _offstage(self, agent: str) -> np.ndarray:
+        """Where someone comes from (or goes to) when no set is named: behind and to the left
+        of everyone, out of the default camera's picture."""
+        spot: np.ndarray = self._centre(agent) + OFFSTAGE_M
+        return spot
+
+    def _open_stage(self, chain: Chain, agent: str, path: str, words: str, motion: str) -> None:
+        """Coming in or going out with no set: to the one who is there (to talk), or away."""
+        fig = self.world.figures[agent]
+        if path == "out_of":
+            self.stager.walk_to(chain, agent, self._offstage(agent), words, motion=motion)
+            self.notes.append(f"{agent} walks off")
+            return
+        others = [f for f in self.world.figures.values() if f.placed and f.id != agent]
+        if not others:
+            self.stager.walk_ahead(chain, agent, 2 * self.stager.stride(motion), words)
+            return
+        other = others[-1] if fig.partner is None else self.world.figures[fig.partner]
+        spot = self.stager.spot_near(agent, other, CONVERSATION_M, CONVERSATION_SPREAD_DEG)
+        self.stager.walk_to(chain, agent, spot, words, motion=motion)
+        self.stager.face(chain, agent, other.ground, other.id, words)
+        fig.partner = other.id
+        self.notes.append(f"{agent} comes in to {other.id}")
+
+    def _enter(self, chain: Chain, agent: str, set_id: str, words: str, motion: str) -> None:
+        fig = self.world.figures[agent]
+        door = self.world.set_site(set_id, "x_door")
+        outside = self.world.set_site(set_id, "x_outside")
+        assert door is not None and outside is not None
+        if fig.set_id != set_id:
+            if fig.distance(outside) > 0.3:
+                self.stager.walk_to(chain, agent, outside, words, motion=motion)
+            self.stager.walk_to(chain, agent, door, words, motion=motion)
+        others = self.world.others_in(set_id, agent)
+        if others:
+            other = others[-1]
+            spot = self.stager.spot_near(agent, other, CONVERSATION_M, CONVERSATION_SPREAD_DEG)
+            self.stager.walk_to(chain, agent, spot, words, motion=motion)
+            self.stager.face(chain, agent, other.ground, other.id, words)
+            fig.partner = fig.partner or other.id
+        else:
+            spot, heading = self.stager.free_spot(set_id, agent)
+            self.stager.walk_to(chain, agent, spot, words, motion=motion)
+            self.stager.turn_to(chain, agent, heading, words)
+        fig.set_id = set_id
+        self.notes.append(f"{agent} comes into {set_id} through its door")
+
+    def _leave(self, chain: Chain, agent: str, set_id: str, words: str, motion: str) -> None:
+        fig = self.world.figures[agent]
+        door = self.world.set_site(set_id, "x_door")
+        outside = self.world.set_site(set_id, "x_outside")
+        assert door is not None and outside is not None
+        if fig.distance(door) > 0.3:
+            self.stager.walk_to(chain, agent, door, words, motion=motion)
+        self.stager.walk_to(chain, agent, outside, words, motion=motion)
+        fig.set_id = None
+        self.notes.append(f"{agent} leaves {set_id} through its door")
+
+    def walk_to_prop(self, chain: Chain, e: Event, agent: str, motion: str, ref: PropRef) -> bool:
+        """A walk to a prop already in the scene: to its front, then facing it."""
+        if ref.id not in self.world.props or ref.id in self.world.sets:
+            return False
+        prop = self.world.props[ref.id]
+        if e.path in ("towards", "from"):
+            return False
+        where = self._nearest_side(prop, self.world.figures[agent].ground)
+        self.stager.walk_to(chain, agent, where, e.clause.text, motion=motion)
+        self.stager.face(chain, agent, self.world.prop_ground(ref.id), ref.id, e.clause.text)
+        return True
+
+    def _nearest_side(self, prop: Prop, point: np.ndarray) -> np.ndarray:
+        """The side of a prop (x_front, x_back, x_left, x_right) nearest `point`, in the world:
+        "walked to the door" stops on this side of it."""
+        entry = entry_or_none(prop.kind)
+        ground = np.array([prop.position[0], prop.position[2]], np.float64)
+        if entry is None:
+            return ground
+        sides = [n for n in ("x_front", "x_back", "x_left", "x_right") if n in entry.space_sites]
+        spots = [
+            ground + rotate(np.array([entry.site(n)[0], entry.site(n)[2]]), prop.heading_deg)
+            for n in sides
+        ]
+        return min(spots, key=lambda q: float(np.linalg.norm(q - point)), default=ground)
+
+    def _front_of(self, prop: Prop) -> np.ndarray:
+        """Where a figure stands to use a big prop: its user side's site, in the world."""
+        entry = entry_or_none(prop.kind)
+        ground = np.array([prop.position[0], prop.position[2]], np.float64)
+        if entry is None:
+            return ground
+        side = entry.site(entry.user_side)
+        return ground + rotate(np.array([side[0], side[2]]), prop.heading_deg)
+
+    # -- sitting ---------------------------------------------------------------------------
+    def sit(self, chain: Chain, e: Event, agent: str, back_m: float) -> bool:
+        """Walk to the seat, turn one's back to it and sit (`back_m`: how far behind the feet
+        the sit-down puts the hip). A seat the story has not placed is put behind the sitter
+        (at a table, one of its sides); with none named, a chair is brought. False: the figure
+        already sits there."""
+        fig = self.world.figures[agent]
+        words = e.clause.text
+        ref = e.prop
+        if ref is not None and ref.kind in TABLES:
+            seat = self._chair_at_table(agent, ref, back_m)
+        elif ref is not None and ref.kind in SEATS:
+            seat = ref.id
+        else:
+            seat = None
+        if fig.posture == SEATED and (seat is None or seat == fig.seat):
+            self.notes.append(f"'{words}': {agent} is seated already")
+            return False
+        if seat is None or seat not in self.world.props:
+            self.stager.rise(chain, agent, words)
+            ident = seat or (ref.id if ref is not None else self._new_chair_id())
+            kind = ref.kind if ref is not None and ref.kind in SEATS else "chair"
+            self._chair_behind(chain, agent, ident, kind, back_m, ref)
+            seat = ident
+        else:
+            chair = self.world.props[seat]
+            stand = self.world.prop_ground(seat) + forward_of(chair.heading_deg) * back_m
+            self.stager.walk_to(chain, agent, stand, words)
+            self.stager.turn_to(chain, agent, chair.heading_deg, words)
+        fig.seat = seat
+        return True
+
+    def _new_chair_id(self) -> str:
+        taken = set(self.world.props) | set(self.world.characters)
+        return next_id("chair", taken)
+
+    def _chair_behind(
+        self, chain: Chain, agent: str, ident: str, kind: str, back_m: float, ref: PropRef | None
+    ) -> None:
+        """A new seat behind the sitter, who first turns to the others in the set (or to its
+        open front) so that it sits facing them."""
+        fig = self.world.figures[agent]
+        if fig.set_id is not None:
+            heading = self.world.props[fig.set_id].heading_deg
+            others = self.world.others_in(fig.set_id, agent)
+            if others:
+                heading = fig.bearing(np.mean([o.ground for o in others], axis=0))
+            self.stager.turn_to(chain, agent, heading, ref.name if ref else "sit")
+        centre = fig.ground - fig.forward * back_m
+        x, z = (round(float(v), 6) for v in centre)
+        name = ref.name if ref is not None else kind
+        entry = catalogue().resolve(kind).entry
+        prop = Prop(ident, kind, entry.prop_class, name, (x, 0.0, z), norm_deg(fig.heading_deg))
+        self.world.props[ident] = prop
+        self.world.new_props.append(ident)
+        self.notes.append(f"{ident} stands behind {agent} to sit on")
+
+    def _chair_at_table(self, agent: str, ref: PropRef, back_m: float) -> str:
+        """A chair at one side of the table (added first if new), facing it."""
+        if ref.id not in self.world.props:
+            fig = self.world.figures[agent]
+            centre = fig.ground + fig.forward * 1.4
+            x, z = (round(float(v), 6) for v in centre)
+            heading = norm_deg(fig.heading_deg + 90.0)
+            entry = catalogue().resolve(ref.kind).entry
+            table = Prop(ref.id, ref.kind, entry.prop_class, ref.name, (x, 0.0, z), heading)
+            self.world.props[ref.id] = table
+            self.world.new_props.append(ref.id)
+        table = self.world.props[ref.id]
+        k = self.seats_at.get(ref.id, 0)
+        self.seats_at[ref.id] = k + 1
+        side_deg = (0.0, 180.0, 90.0, -90.0)[k % 4]
+        _, high = catalogue().resolve(ref.kind).entry.bounds_m()
+        half = float(high[2]) if side_deg in (0.0, 180.0) else float(high[0])
+        out = forward_of(table.heading_deg + side_deg)
+        # The seat stands out from the edge so that the sitter's feet stay clear of the table.
+        centre = self.world.prop_ground(ref.id) + out * (half + back_m + 0.08)
+        ident = next_id("chair", set(self.world.props) | set(self.world.characters))
+        x, z = (round(float(v), 6) for v in centre)
+        chair_heading = norm_deg(table.heading_deg + side_deg + 180.0)
+        chair = Prop(ident, "chair", PropClass.BIG, "chair", (x, 0.0, z), chair_heading)
+        self.world.props[ident] = chair
+        self.world.new_props.append(ident)
+        self.notes.append(f"{ident} stands at {ref.id} for {agent}")
+        return ident
+
+    # -- people ----------------------------------------------------------------------------
+    def meet(
+        self,
+        chain: Chain,
+        e: Event,
+        agent: str,
+        other: str,
+        distance_m: float,
+        within_m: float = 0.25,
+    ) -> None:
+        """Walk up to `other` until `distance_m` apart (to `within_m`), face to face."""
+        fig, them = self.world.figures[agent], self.world.figures[other]
+        words = e.clause.text
+        if abs(fig.distance(them.ground) - distance_m) > within_m:
+            direction = fig.ground - them.ground
+            norm = float(np.linalg.norm(direction))
+            direction = direction / norm if norm > 1e-6 else them.forward
+            if them.posture != STANDING:
+                spot = self.stager.spot_near(agent, them, distance_m, 20.0)
+            else:
+                spot = them.ground + direction * distance_m
+            self.stager.walk_to(chain, agent, spot, words, min_step_m=within_m)
+        self.stager.face(
+            chain, agent, them.ground, other, words, min_deg=2.0 if within_m < 0.1 else 12.0
+        )
+
+    def near(self, chain: Chain, e: Event, agent: str, ref: PropRef) -> None:
+        """Go to a prop already placed until it is within reach, and face it."""
+        if ref.id not in self.world.props or self.world.holder(ref.id) is not None:
+            return
+        prop = self.world.props[ref.id]
+        words = e.clause.text
+        reach = NEAR_DISTANCE_M
+        if prop.prop_class is PropClass.BIG:
+            where = self._front_of(prop)
+            self.stager.walk_to(chain, agent, where, words)
+        elif prop.prop_class is PropClass.STAGE:
+            reach = FAR_DISTANCE_M
+            self.stager.walk_to(chain, agent, self.world.prop_ground(ref.id), words, stop_m=reach)
+        else:
+            self.stager.walk_to(chain, agent, self.world.prop_ground(ref.id), words, stop_m=reach)
+        self.stager.face(chain, agent, self.world.prop_ground(ref.id), ref.id, words)
+
+    def addressee(self, e: Event, agent: str) -> str | None:
+        """Whom a line is said to: the person named ("said to her"), else the one the speaker
+        last turned to, else the one other person in the set."""
+        if e.recipient is not None and e.recipient != agent:
+            return e.recipient
+        fig = self.world.figures[agent]
+        if fig.partner is not None and fig.partner in self.world.figures:
+            return fig.partner
+        others = self.world.others_in(fig.set_id, agent)
+        if len(others) == 1:
+            return others[0].id
+        return None
+
+    def listen(self, listener: str, speaker: str, words: str) -> Chain:
+        """The listener turns to the speaker (a seated one only looks)."""
+        chain = Chain()
+        them = self.world.figures[speaker]
+        self.stager.face(chain, listener, them.ground, speaker, words)
+        return chain

@@ -1,0 +1,278 @@
+"""Staging: the moves a character makes before and around an action, planned on the scene state
+(studio.composer.world) in the order events happen — CONFUCIUS' "before opening a drawer the
+actor is expected to be in a suitable position" (seed 000, 4.3–4.4).
+
+The primitives here add clips to a character's `Chain` and update the world: `rise` (stand up
+from a seat or the floor), `turn_to` (a turn clip, never a snap), `walk_to` (turn, whole walk
+passes and a last part-pass, so the feet stop on the spot) and `face` (turn to a point, or, when
+seated, report that the figure cannot). studio.composer.approach builds the approaches of
+sitting, handling props and meeting people on them.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from studio.composer.plan import Chain, Item
+from studio.composer.world import (
+    KNEELING,
+    LYING,
+    SEATED,
+    STANDING,
+    Figure,
+    World,
+    forward_of,
+    heading_of,
+    norm_deg,
+    rotate,
+    turn_between,
+)
+from studio.engine.library import MotionLibrary
+from studio.engine.motion import Motion
+from studio.engine.registration import channel_for, registration_row
+from studio.model.content import AnimationContent
+from studio.model.kinds import TrackKind
+from studio.model.project import track_id
+
+TURN = "turn"
+STAND_UP = "stand_up"
+MIN_TURN_DEG = 12.0
+"""Smaller differences of heading are left as they are (no clip for a shuffle of the feet)."""
+WALK_TURN_DEG = 2.0
+"""Before a walk, a figure turns unless it already faces its goal this closely (over a few
+metres a larger error would miss the spot)."""
+SEATED_GAZE_DEG = 45.0
+"""How far to the side a seated figure can still look at someone without turning."""
+MIN_STEP_M = 0.12
+"""A walk shorter than this is not made: the figure is where it has to be."""
+LEGS = ("l_hip", "r_hip", "l_knee", "r_knee")
+
+Report = Callable[[str], None]
+
+
+@functools.cache
+def _travel_table(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
+    """(time into one pass, distance travelled along +Z since its start) for a travelling
+    motion, sampled finely, so a part-pass can be cut to the distance it has to cover."""
+    times = np.linspace(0.0, motion.duration_s, 241)
+    if motion.translation is None:
+        return times, np.zeros_like(times)
+    table = motion.table
+    z = table.sample_translation(times)[:, 2] - table.sample_translation(np.zeros(1))[0, 2]
+    return times, np.maximum.accumulate(z)
+
+
+def drives_legs(motion: Motion, overrides: dict[str, int] | None) -> bool:
+    """Whether a motion needs the legs (a seated figure must stand up for it)."""
+    row = registration_row(motion, overrides)
+    return any(row.get(j) == 2 for j in LEGS)
+
+
+class Stager:
+    """Adds approach, turn and posture clips to chains, keeping the world up to date."""
+
+    def __init__(
+        self,
+        world: World,
+        library: MotionLibrary,
+        registration: dict[str, dict[str, int]],
+        notes: list[str],
+        problems: list[str],
+    ) -> None:
+        self.world, self.library, self.registration = world, library, registration
+        self.notes, self.problems = notes, problems
+
+    # -- items ---------------------------------------------------------------------------
+    def item(
+        self,
+        agent: str,
+        animation: str,
+        words: str,
+        *,
+        loops: int = 1,
+        pass_s: float | None = None,
+        turn_deg: float = 0.0,
+        prop: str | None = None,
+    ) -> Item:
+        motion = self.library[animation]
+        row = registration_row(motion, self.registration.get(animation))
+        track = track_id(TrackKind.BODY, agent, channel_for(row))
+        content = (
+            AnimationContent(animation, prop=prop, turn_deg=round(turn_deg, 3))
+            if turn_deg
+            else AnimationContent(animation, prop=prop)
+        )
+        length = motion.duration_s if pass_s is None else pass_s
+        return Item(agent, track, content, length, loops, words=words)
+
+    def figure(self, agent: str) -> Figure:
+        return self.world.figures[agent]
+
+    # -- posture ---------------------------------------------------------------------------
+    def rise(self, chain: Chain, agent: str, words: str) -> None:
+        """Stand the figure up if it sits, kneels or lies (before it walks or turns)."""
+        fig = self.figure(agent)
+        if fig.posture == STANDING:
+            return
+        was = fig.posture
+        chain.add(self.item(agent, STAND_UP, words))
+        fig.posture, fig.seat = STANDING, None
+        self.notes.append(f"{agent} stands up first ({was} until then)")
+
+    def needs_standing(self, animation: str) -> bool:
+        if animation in (STAND_UP, "wake") or animation not in self.library:
+            return False
+        return drives_legs(self.library[animation], self.registration.get(animation))
+
+    # -- turning ---------------------------------------------------------------------------
+    def turn_to(
+        self,
+        chain: Chain,
+        agent: str,
+        heading_deg: float,
+        words: str,
+        min_deg: float = MIN_TURN_DEG,
+    ) -> None:
+        fig = self.figure(agent)
+        delta = turn_between(fig.heading_deg, heading_deg)
+        if abs(delta) < min_deg:
+            return
+        if TURN not in self.library:
+            self.problems.append(f"'{words}': no turn motion in the library; {agent} does not turn")
+            return
+        self.rise(chain, agent, words)
+        chain.add(self.item(agent, TURN, words, turn_deg=delta))
+        fig.heading_deg = norm_deg(fig.heading_deg + delta)
+
+    def face(
+        self,
+        chain: Chain,
+        agent: str,
+        point: np.ndarray,
+        whom: str,
+        words: str,
+        min_deg: float = MIN_TURN_DEG,
+    ) -> None:
+        """Turn to `point` ("waved at her"); a seated figure only looks, within its reach."""
+        fig = self.figure(agent)
+        if fig.distance(point) < 1e-6:
+            return
+        if fig.posture != STANDING:
+            off = fig.off_deg(point)
+            if off > SEATED_GAZE_DEG:
+                self.problems.append(
+                    f"'{words}': {agent} is {fig.posture} and {whom} is {off:.0f}° to the side;"
+                    f" {agent} does not turn to {whom}"
+                )
+            return
+        self.turn_to(chain, agent, fig.bearing(point), words, min_deg=min_deg)
+
+    # -- walking ---------------------------------------------------------------------------
+    def walk_to(
+        self,
+        chain: Chain,
+        agent: str,
+        point: np.ndarray,
+        words: str,
+        *,
+        motion: str = "walk",
+        stop_m: float = 0.0,
+        min_step_m: float = MIN_STEP_M,
+    ) -> float:
+        """Turn towards `point` and walk there (stopping `stop_m` short): whole passes, then a
+        part-pass cut to the distance left. Returns the metres walked."""
+        fig = self.figure(agent)
+        target = np.asarray(point, np.float64)
+        gap = fig.distance(target) - stop_m
+        if gap < min_step_m:
+            return 0.0
+        self.rise(chain, agent, words)
+        self.turn_to(chain, agent, fig.bearing(target), words, min_deg=WALK_TURN_DEG)
+        return self.walk_ahead(chain, agent, gap, words, motion=motion, min_step_m=min_step_m)
+
+    def walk_ahead(
+        self,
+        chain: Chain,
+        agent: str,
+        distance_m: float,
+        words: str,
+        *,
+        motion: str = "walk",
+        min_step_m: float = MIN_STEP_M,
+    ) -> float:
+        """Walk `distance_m` the way the figure faces: whole passes, then a part-pass."""
+        fig = self.figure(agent)
+        m = self.library[motion]
+        stride = float(np.linalg.norm(m.advance_m))
+        if stride <= 0:
+            return 0.0
+        passes = math.floor(distance_m / stride + 1e-6)
+        rest = distance_m - passes * stride
+        walked = 0.0
+        if passes:
+            chain.add(self.item(agent, motion, words, loops=passes))
+            walked = passes * stride
+        times, travel = _travel_table(m)
+        if rest >= min_step_m:
+            k = int(np.searchsorted(travel, rest))
+            if 0 < k < len(times):
+                cut_s = float(times[k])
+                chain.add(self.item(agent, motion, words, pass_s=round(cut_s, 4)))
+                walked += float(travel[k])
+        # The engine carries a walk's travel along the heading the figure has when it starts.
+        fig.ground = fig.ground + forward_of(fig.heading_deg) * walked
+        fig.set_id = self.world.set_containing(fig.ground)
+        return walked
+
+    def stride(self, motion: str = "walk") -> float:
+        return float(np.linalg.norm(self.library[motion].advance_m))
+
+    # -- places ----------------------------------------------------------------------------
+    def spot_near(
+        self, agent: str, other: Figure, distance_m: float, spread_deg: float
+    ) -> np.ndarray:
+        """Where `agent` stands to meet `other`: `distance_m` from it, `spread_deg` to one side
+        of the way it faces (the side nearer `agent`), so both can see each other and the
+        camera in front of them sees both."""
+        fig = self.figure(agent)
+        best = None
+        for side in (spread_deg, -spread_deg):
+            spot = other.ground + forward_of(other.heading_deg + side) * distance_m
+            cost = float(np.linalg.norm(spot - fig.ground)) if fig.placed else abs(side)
+            if best is None or cost < best[0]:
+                best = (cost, spot)
+        assert best is not None
+        return best[1]
+
+    def free_spot(self, set_id: str | None, agent: str) -> tuple[np.ndarray, float]:
+        """A place to stand, clear of everyone and everything: in the set (around its middle,
+        facing its open front) or, outside any set, along +X as a line-up."""
+        taken = [f.ground for f in self.world.figures.values() if f.placed and f.id != agent]
+        taken += [self.world.prop_ground(p) for p in self.world.props if p not in self.world.sets]
+        if set_id is not None:
+            prop = self.world.props[set_id]
+            middle = self.world.set_site(set_id, "x_in")
+            assert middle is not None
+            for dx, dz in _SPOTS:
+                spot = middle + rotate(np.array([dx, dz]), prop.heading_deg)
+                if all(float(np.linalg.norm(spot - t)) > 1.0 for t in taken):
+                    return spot, prop.heading_deg
+            return middle, prop.heading_deg
+        xs = [t[0] for t in taken]
+        x = max(xs) + 1.2 if xs else 0.0
+        return np.array([round(x, 6), 0.0]), 0.0
+
+
+_SPOTS = ((0.0, 0.6), (-1.4, 0.6), (1.4, 0.6), (-0.7, -0.6), (0.7, -0.6), (-2.6, 1.0), (2.6, 1.0))
+"""Places to stand in a set, around its middle (x_in), in the set's own frame (+Z its front)."""
+
+
+def heading_from(a: np.ndarray, b: np.ndarray) -> float:
+    return heading_of(np.asarray(b, np.float64) - np.asarray(a, np.float64))
+
+
+__all__ = ["KNEELING", "LYING", "SEATED", "STANDING", "Stager", "heading_from"]
