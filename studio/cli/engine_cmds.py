@@ -19,6 +19,7 @@ from studio.edit.base import Command
 from studio.edit.keys import RemoveKey
 from studio.engine import quaternion as quat
 from studio.engine.library import MotionLibrary, builtin_library
+from studio.engine.prop_motion import prop_places
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.relations_fix import RelationFix, enforce_relations
 from studio.formats import eml
@@ -38,10 +39,13 @@ def _round(values: np.ndarray) -> list[float]:
 
 
 def pose_json(result: LoadResult, t: float, schedule: Schedule | None = None) -> Json:
-    """The `studio pose --json` object: every joint of every character at time `t`."""
+    """The `studio pose --json` object: every joint of every character at time `t` (the
+    HumanoidRoot in world coordinates, the others local to their parents), and every prop's
+    world placement with the character holding it."""
     ev = evaluator_for(result, schedule)
     characters: Json = {}
     for cid in ev.plans:
+        # Evaluator.pose puts the character's position, heading and turns on the root.
         pose = ev.pose(cid, t)
         axis_angle = quat.to_axis_angle(pose.rotations[0])
         joints: Json = {}
@@ -50,7 +54,16 @@ def pose_json(result: LoadResult, t: float, schedule: Schedule | None = None) ->
         joints[pose.skeleton.names[0]]["translation"] = _round(pose.root_translation[0])
         joints["face"] = ev.face(cid, t)
         characters[cid] = joints
-    return {"time": t, "characters": characters}
+    places = prop_places(ev, t)
+    props: Json = {
+        pid: {
+            "translation": _round(place.transform.translation),
+            "rotation": _round(quat.to_axis_angle(place.transform.rotation)),
+            "held_by": place.held_by,
+        }
+        for pid, place in places.items()
+    }
+    return {"time": t, "characters": characters, "props": props}
 
 
 def cmd_pose(args: argparse.Namespace) -> int:
@@ -60,20 +73,33 @@ def cmd_pose(args: argparse.Namespace) -> int:
         json.dump(info, sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
-    print(f"pose at {info['time']} s")
+    print(pose_text(info))
+    return 0
+
+
+def _vector_text(values: list[float]) -> str:
+    return "(" + ", ".join(f"{v:.3f}" for v in values) + ")"
+
+
+def pose_text(info: Json) -> str:
+    """The plain `studio pose` rendering of `pose_json`'s object."""
+    lines = [f"pose at {info['time']} s"]
     for cid, joints in info["characters"].items():
         root = joints["HumanoidRoot"]
-        print(f"  {cid}: HumanoidRoot at {root['translation']}")
+        lines.append(f"  {cid}: HumanoidRoot at {_vector_text(root['translation'])} (world)")
         for name, value in joints.items():
             rot = value.get("rotation") if isinstance(value, dict) else None
             if rot is not None and abs(rot[3]) > 1e-3:
-                print(f"    {name:<22} {rot[3] * 180 / np.pi:7.1f} deg about {rot[:3]}")
+                lines.append(f"    {name:<22} {rot[3] * 180 / np.pi:7.1f} deg about {rot[:3]}")
         face = joints["face"]
         for group in ("viseme", "expression"):
             if face[group]:
                 shown = ", ".join(f"{k} {v:.2f}" for k, v in face[group].items())
-                print(f"    {group}: {shown}")
-    return 0
+                lines.append(f"    {group}: {shown}")
+    for pid, place in info["props"].items():
+        holder = f", held by {place['held_by']}" if place["held_by"] else ""
+        lines.append(f"  prop {pid}: at {_vector_text(place['translation'])}{holder}")
+    return "\n".join(lines)
 
 
 def _load_or_new(path: Path) -> tuple[LoadResult | None, Project]:

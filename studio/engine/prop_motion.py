@@ -1,18 +1,21 @@
 """Where each prop is at a time: at its place, in a hand after a pick-up, where it was let go.
 
 A body clip whose `prop` names a prop acts on it. `GRASP_EVENTS` says, per library animation,
-at which fraction of the clip the hand takes the prop (`attach`: pick_up, and drink, which
-lifts a cup it was given) or lets it go (`release`: put_down, put_on, give, throw). From an
-attach on, the prop is a `HeldProp` on the hand site of the posture its catalogue entry names
-for the purpose, keeping the turn it had relative to the hand. Props the catalogue does not
-know are held at the hand site as they are.
+at which fraction of the clip the hand takes the prop (`attach`: pick_up, take, receive, and
+drink, which lifts a cup it was given) or lets it go (`release`: put_down, put_on, give, throw).
+From an attach on, the prop is a `HeldProp` on the hand site of the posture its catalogue entry
+names for the purpose, keeping the turn it had relative to the hand. Props the catalogue does
+not know are held at the hand site as they are. `prop_places` says who holds each prop.
 
-After a give or a throw the prop stays where the hand left it. A set-down (`SET_DOWN`:
-put_down, put_on) lets it come to rest upright, keeping its heading, on what is under it: the
-highest flat top (`PropEntry.top_surface`, a table's top) of a prop lying there whose footprint,
-grown by `SUPPORT_MARGIN_M`, holds the prop's base and whose top is no more than
-`SUPPORT_TOLERANCE_M` above it, clamped inside that footprint; else the floor. It rests there
-from the moment of release on (a cup put_on lets go within a few mm of a table's top, and the
+A give (or a throw) leaves the prop where the hand let go; a hand-over is the receiver's own
+clip on the prop, a `receive` attaching it a moment later from there (studio.engine.handover
+times the two). An attach takes the prop from wherever it is, out of another hand too, and only
+the hand holding a prop can let it go, so a receive that comes early keeps it. A set-down
+(`SET_DOWN`: put_down, put_on) lets it come to rest upright, keeping its heading, on what is
+under it: the highest flat top (`PropEntry.top_surface`, a table's top) of a prop lying there
+whose footprint, grown by `SUPPORT_MARGIN_M`, holds the prop's base and whose top is no more
+than `SUPPORT_TOLERANCE_M` above it, clamped inside that footprint; else the floor. It rests
+there from the moment of release on (a cup put_on lets go within a few mm of a table's top, and the
 squat of put_down within a millimetre of the floor).
 """
 
@@ -20,13 +23,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
-from studio.engine.grasp import HeldProp, attach, pick_up, site_transform
+from studio.engine.grasp import HeldProp, attach, pick_up
 from studio.engine.hand_postures import posture
 from studio.engine.humanoid import PoseResult, Skeleton
 from studio.engine.motion import Motion
@@ -44,6 +48,8 @@ GRASP_EVENTS: dict[str, tuple[str, float]] = {
     "put_on": ("release", 0.5625),
     "give": ("release", 0.7),
     "throw": ("release", 0.5),
+    "take": ("attach", 0.525),
+    "receive": ("attach", 0.5),
 }
 """Animation -> (what its hand does to the clip's prop, at which fraction of the clip)."""
 
@@ -54,6 +60,13 @@ SUPPORT_MARGIN_M = 0.15
 """A base let go this close outside a top's edge still lands on it, pushed inside."""
 SUPPORT_TOLERANCE_M = 0.10
 """A base let go this far below a top (the hand pressed it down) still rests on it."""
+
+
+class PropPlace(NamedTuple):
+    """A prop at one time: its world transform, and the character holding it (None: lying)."""
+
+    transform: RigidTransform
+    held_by: str | None
 
 
 @dataclass(frozen=True)
@@ -126,14 +139,15 @@ def _hand_frame(ev: Evaluator, character: str, t: float) -> tuple[Skeleton, Pose
     return skeleton, skeleton.global_transforms(pose.rotations[0], pose.root_translation[0])
 
 
-def _held(ev: Evaluator, prop: Prop, where: RigidTransform, e: PropEvent) -> HeldProp:
-    skeleton, posed = _hand_frame(ev, e.character, e.time_s)
+def _held(ev: Evaluator, prop: Prop, where: RigidTransform, character: str, t: float) -> HeldProp:
+    """`prop`, now at `where`, taken into `character`'s right hand at time `t`."""
+    skeleton, posed = _hand_frame(ev, character, t)
     entry = _entry(prop)
     if entry is not None and "pick_up" in entry.purposes():
-        return pick_up(prop, entry, where, skeleton, posed, character=e.character, hand="right")
+        return pick_up(prop, entry, where, skeleton, posed, character=character, hand="right")
     site = posture("grip").site_for("right")
     assert site is not None
-    return attach(prop, site, character=e.character)
+    return attach(prop, site, character=character)
 
 
 def _upright(rotation: Float) -> Float:
@@ -172,8 +186,8 @@ def resting_place(
     return RigidTransform(_upright(let_go.rotation), best)
 
 
-def prop_transforms(ev: Evaluator, t: float) -> dict[str, RigidTransform]:
-    """Every prop's world transform at project time `t`.
+def prop_places(ev: Evaluator, t: float) -> dict[str, PropPlace]:
+    """Every prop's world transform at project time `t`, and who holds it.
 
     The events up to `t` are played in time order over all props at once, so a prop set down
     finds the others where they lie at that moment.
@@ -186,13 +200,15 @@ def prop_transforms(ev: Evaluator, t: float) -> dict[str, RigidTransform]:
         if e.time_s > t or prop is None:
             continue
         if e.action == "attach":
-            held[prop.id] = _held(ev, prop, lying[prop.id], e)
+            now = held.get(prop.id)
+            where = lying[prop.id] if now is None else _carried(ev, now, e.time_s)
+            held[prop.id] = _held(ev, prop, where, e.character, e.time_s)
             continue
-        hand = held.pop(prop.id, None)
-        if hand is None:
-            continue
-        skeleton, posed = _hand_frame(ev, hand.character, e.time_s)
-        let_go = site_transform(skeleton, posed, hand.site).compose(hand.offset)
+        hand = held.get(prop.id)
+        if hand is None or hand.character != e.character:
+            continue  # nothing in this hand to let go: it lies, or someone else took it
+        del held[prop.id]
+        let_go = _carried(ev, hand, e.time_s)
         if e.animation in SET_DOWN:
             others = {k: (props[k], v) for k, v in lying.items() if k not in held}
             let_go = resting_place(prop, let_go, others)
@@ -200,8 +216,19 @@ def prop_transforms(ev: Evaluator, t: float) -> dict[str, RigidTransform]:
     out = {}
     for ident, where in lying.items():
         hand = held.get(ident)
-        if hand is not None:
-            skeleton, posed = _hand_frame(ev, hand.character, t)
-            where = hand.transforms(skeleton, posed)
-        out[ident] = where
+        if hand is None:
+            out[ident] = PropPlace(where, None)
+        else:
+            out[ident] = PropPlace(_carried(ev, hand, t), hand.character)
     return out
+
+
+def _carried(ev: Evaluator, hand: HeldProp, t: float) -> RigidTransform:
+    """The world transform of a held prop at time `t`: on its hand site, as the hand moves."""
+    skeleton, posed = _hand_frame(ev, hand.character, t)
+    return hand.transforms(skeleton, posed)
+
+
+def prop_transforms(ev: Evaluator, t: float) -> dict[str, RigidTransform]:
+    """Every prop's world transform at project time `t` (`prop_places` without the holders)."""
+    return {ident: place.transform for ident, place in prop_places(ev, t).items()}

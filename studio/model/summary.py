@@ -122,7 +122,14 @@ def summarize(
             {"id": c.id, "name": c.name, "loa": c.loa, "scale": c.scale} for c in project.characters
         ],
         "props": [
-            {"id": p.id, "kind": p.kind, "class": p.prop_class.value, "name": p.name}
+            {
+                "id": p.id,
+                "kind": p.kind,
+                "class": p.prop_class.value,
+                "name": p.name,
+                "position": [_r(v) for v in p.position],
+                "heading": _r(p.heading_deg),
+            }
             for p in project.props
         ],
         "tracks": [_track_json(t, schedule) for t in project.tracks],
@@ -135,6 +142,12 @@ def summarize(
     }
 
 
+def _prop_text(prop: Json) -> str:
+    """`cup1 (cup) at (0, 0, 0.6) facing 180°`: where a prop stands before anyone moves it."""
+    where = ", ".join(f"{round(v, 3):g}" for v in prop["position"])
+    return f"{prop['id']} ({prop['kind']}) at ({where}) facing {prop['heading']:g}°"
+
+
 def summary_text(info: Json) -> str:
     """A short human-readable rendering of `summarize`'s object."""
     lines = [f"{info['title']}: {info['duration']:.2f} s"]
@@ -143,7 +156,7 @@ def summary_text(info: Json) -> str:
     names = ", ".join(f"{c['name']} ({c['id']})" for c in info["characters"]) or "none"
     lines.append(f"  characters: {names}")
     if info["props"]:
-        lines.append("  props: " + ", ".join(f"{p['id']} ({p['kind']})" for p in info["props"]))
+        lines.append("  props: " + ", ".join(_prop_text(p) for p in info["props"]))
     for t in info["tracks"]:
         items = t.get("clips", t.get("keys", []))
         if not items:
