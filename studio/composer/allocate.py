@@ -140,7 +140,7 @@ class Allocator:
                     b.links.extend(itertools.pairwise(other.items))
             elif not simultaneous and e.recipient is not None:
                 them = self.world.figures[e.recipient]
-                self.stager.face(chain, agent, them.ground, e.recipient, e.clause.text)
+                self.stager.face(chain, agent, them.body, e.recipient, e.clause.text)
             action_s = chain.end_s
             if e.animation is None and e.sense is not None:
                 chain.add(self._face_only(e, agent))
@@ -160,7 +160,7 @@ class Allocator:
         if e.animation in POSTURE_OF:
             fig.posture = POSTURE_OF[e.animation]
         elif e.animation in RISES:
-            fig.posture, fig.seat = STANDING, None
+            fig.posture, fig.seat, fig.seat_at = STANDING, None, None
 
     def _face_only(self, e: Event, agent: str) -> Item:
         """A face verb ("smiled") holds time on the face for a moment; it makes no clip."""
@@ -174,7 +174,7 @@ class Allocator:
         whom = self.approach.addressee(e, agent)
         words = e.clause.text
         if whom is not None and not simultaneous and e.animation is None:
-            self.stager.face(chain, agent, self.world.figures[whom].ground, whom, words)
+            self.stager.face(chain, agent, self.world.figures[whom].body, whom, words)
         line = self._speech(e, agent)
         line.start_s = chain.end_s if e.animation is None else b.action_s
         b.items.append(line)
@@ -233,7 +233,7 @@ class Allocator:
         fig = self.world.figures[agent]
         if e.recipient is not None and e.recipient != agent:
             them = self.world.figures[e.recipient]
-            self.stager.face(chain, agent, them.ground, e.recipient, e.clause.text, min_deg=5.0)
+            self.stager.face(chain, agent, them.body, e.recipient, e.clause.text, min_deg=5.0)
         elif e.goal is not None and e.goal.id in self.world.props:
             where = self.world.prop_ground(e.goal.id)
             self.stager.face(chain, agent, where, e.goal.id, e.clause.text, min_deg=5.0)
@@ -280,7 +280,7 @@ class Allocator:
                 self.approach.meet(chain, e, agent, e.recipient, distance)
             else:
                 them = self.world.figures[e.recipient]
-                self.stager.face(chain, agent, them.ground, e.recipient, words)
+                self.stager.face(chain, agent, them.body, e.recipient, words)
         elif (
             e.prop is not None
             and e.animation != "sit_down"

@@ -37,6 +37,9 @@ each other and a camera in front sees both."""
 MEET_M = {"hug": 0.42, "kiss": 0.45, "push": 0.6, "pull": 0.6, "kick": 0.75, "knock": 0.6}
 """Ground distance to a person for actions that touch them."""
 SEATS = frozenset({"chair"})
+BESIDE_DEG, BESIDE_M = 38.0, 1.3
+"""A chair "next to" a seated person: this far round from the way she faces, this far from
+her seat, turned towards her (both can look at each other within a seated gaze)."""
 TABLES = frozenset({"table", "desk"})
 SET_GAP_M = 10.0
 """Sets the story adds after the first stand side by side along +X, this far apart."""
@@ -193,7 +196,7 @@ class Approacher:
         other = others[-1] if fig.partner is None else self.world.figures[fig.partner]
         spot = self.stager.spot_near(agent, other, CONVERSATION_M, CONVERSATION_SPREAD_DEG)
         self.stager.walk_to(chain, agent, spot, words, motion=motion)
-        self.stager.face(chain, agent, other.ground, other.id, words)
+        self.stager.face(chain, agent, other.body, other.id, words)
         fig.partner = other.id
         self.notes.append(f"{agent} comes in to {other.id}")
 
@@ -211,7 +214,7 @@ class Approacher:
             other = others[-1]
             spot = self.stager.spot_near(agent, other, CONVERSATION_M, CONVERSATION_SPREAD_DEG)
             self.stager.walk_to(chain, agent, spot, words, motion=motion)
-            self.stager.face(chain, agent, other.ground, other.id, words)
+            self.stager.face(chain, agent, other.body, other.id, words)
             fig.partner = fig.partner or other.id
         else:
             spot, heading = self.stager.free_spot(set_id, agent)
@@ -284,6 +287,8 @@ class Approacher:
         if fig.posture == SEATED and (seat is None or seat == fig.seat):
             self.notes.append(f"'{words}': {agent} is seated already")
             return False
+        if seat is None and e.recipient is not None and e.recipient != agent:
+            seat = self._chair_beside(agent, e.recipient, back_m)
         if seat is None or seat not in self.world.props:
             self.stager.rise(chain, agent, words)
             ident = seat or (ref.id if ref is not None else self._new_chair_id())
@@ -296,7 +301,34 @@ class Approacher:
             self.stager.walk_to(chain, agent, stand, words)
             self.stager.turn_to(chain, agent, chair.heading_deg, words)
         fig.seat = seat
+        fig.seat_at = self.world.prop_ground(seat)
         return True
+
+    def _chair_beside(self, agent: str, other: str, back_m: float) -> str | None:
+        """ "Sat down next to her": a chair at her side, a little ahead and turned towards her,
+        so the two can look at each other while seated. None if she does not sit."""
+        them = self.world.figures[other]
+        if them.seat is None or them.seat not in self.world.props:
+            return None
+        seat = self.world.props[them.seat]
+        centre = self.world.prop_ground(them.seat)
+        fig = self.world.figures[agent]
+        best = None
+        for side in (BESIDE_DEG, -BESIDE_DEG):
+            spot = centre + forward_of(seat.heading_deg + side) * BESIDE_M
+            cost = float(np.linalg.norm(spot - fig.ground))
+            if best is None or cost < best[0]:
+                best = (cost, spot)
+        assert best is not None
+        spot = best[1]
+        ident = self._new_chair_id()
+        x, z = (round(float(v), 6) for v in spot)
+        heading = Figure(agent, spot, 0.0).bearing(centre)
+        self.world.props[ident] = Prop(ident, "chair", PropClass.BIG, "chair", (x, 0.0, z), heading)
+        self.world.new_props.append(ident)
+        self.notes.append(f"{ident} stands next to {them.seat} for {agent}, turned to {other}")
+        del back_m
+        return ident
 
     def _new_chair_id(self) -> str:
         taken = set(self.world.props) | set(self.world.characters)
@@ -412,5 +444,5 @@ class Approacher:
         """The listener turns to the speaker (a seated one only looks)."""
         chain = Chain()
         them = self.world.figures[speaker]
-        self.stager.face(chain, listener, them.ground, speaker, words)
+        self.stager.face(chain, listener, them.body, speaker, words, required=False)
         return chain

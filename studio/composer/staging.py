@@ -120,7 +120,7 @@ class Stager:
             return
         was = fig.posture
         chain.add(self.item(agent, STAND_UP, words))
-        fig.posture, fig.seat = STANDING, None
+        fig.posture, fig.seat, fig.seat_at = STANDING, None, None
         self.notes.append(f"{agent} stands up first ({was} until then)")
 
     def needs_standing(self, animation: str) -> bool:
@@ -156,6 +156,7 @@ class Stager:
         whom: str,
         words: str,
         min_deg: float = MIN_TURN_DEG,
+        required: bool = True,
     ) -> None:
         """Turn to `point` ("waved at her"); a seated figure only looks, within its reach."""
         fig = self.figure(agent)
@@ -164,7 +165,7 @@ class Stager:
         if fig.posture != STANDING:
             off = fig.off_deg(point)
             if off > SEATED_GAZE_DEG:
-                self.problems.append(
+                (self.problems if required else self.notes).append(
                     f"'{words}': {agent} is {fig.posture} and {whom} is {off:.0f}° to the side;"
                     f" {agent} does not turn to {whom}"
                 )

@@ -73,6 +73,8 @@ class Figure:
     """Whether its starting place is decided (a character of the project, or one that acted)."""
     posture: str = STANDING
     seat: str | None = None
+    seat_at: Float | None = None
+    """(x, z) of the seat's middle, where the hip is, while seated."""
     set_id: str | None = None
     partner: str | None = None
     """Whom it last addressed, looked at or acted on: the listener of its next line."""
@@ -81,13 +83,19 @@ class Figure:
     def forward(self) -> Float:
         return forward_of(self.heading_deg)
 
+    @property
+    def body(self) -> Float:
+        """(x, z) of the body: over the seat while seated, else where the feet stand."""
+        return self.ground if self.seat_at is None or self.posture != "seated" else self.seat_at
+
     def bearing(self, point: Float) -> float:
         """The heading that faces `point` (x, z) from where the figure stands."""
         return heading_of(np.asarray(point, np.float64) - self.ground)
 
     def off_deg(self, point: Float) -> float:
-        """How far (degrees) the figure's facing is from `point`."""
-        return abs(turn_between(self.heading_deg, self.bearing(point)))
+        """How far (degrees) the figure's facing is from `point`, seen from its body."""
+        seen = heading_of(np.asarray(point, np.float64) - self.body)
+        return abs(turn_between(self.heading_deg, seen))
 
     def distance(self, point: Float) -> float:
         return float(np.linalg.norm(np.asarray(point, np.float64) - self.ground))

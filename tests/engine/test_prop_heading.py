@@ -19,6 +19,7 @@ from studio.edit import AddProp, SetPropField
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.engine.humanoid import Skeleton
+from studio.engine.library import builtin_library
 from studio.engine.prop_motion import prop_transforms, resting_place
 from studio.engine.props import (
     RigidTransform,
@@ -190,25 +191,36 @@ def _faces(p: Project, prop_id: str, character_id: str) -> float:
     return float(front @ way / np.linalg.norm(front) / np.linalg.norm(way))
 
 
-def test_john_sat_on_the_chair_gives_a_chair_whose_seat_faces_john() -> None:
+def _seated_root(p: Project, who: str) -> np.ndarray:
+    ev = Evaluator(p)
+    return np.asarray(ev.pose(who, ev.schedule.duration_s).root_translation[0])
+
+
+def test_john_sat_on_the_chair_gives_a_chair_behind_him_whose_seat_takes_his_hip() -> None:
     p = _composed("John sat on the chair.")
     (chair,) = p.props
-    assert chair.kind == "chair" and chair.position == pytest.approx((0.0, 0.0, 0.6))
-    assert _faces(p, chair.id, "john") == pytest.approx(1.0)
+    sit_back = -builtin_library()["sit_down"].advance_m[2]  # how far back the hip goes
+    assert chair.kind == "chair" and chair.position == pytest.approx((0.0, 0.0, -sit_back))
+    assert chair.heading_deg == pytest.approx(p.character("john").heading_deg)
+    root = _seated_root(p, "john")
+    assert math.hypot(root[0] - chair.position[0], root[2] - chair.position[2]) < 0.02
     john = np.asarray(p.character("john").position)
     seat_front = np.linalg.norm(prop_site_position(chair, "x_front") - john)
     backrest = np.linalg.norm(prop_site_position(chair, "backrest") - john)
     assert seat_front < backrest  # the backrest is on the far side, not towards John
 
 
-def test_a_new_chair_faces_a_sitter_who_faces_elsewhere() -> None:
+def test_a_new_chair_stands_behind_a_sitter_who_faces_elsewhere() -> None:
     p = Project()
     _composed("John waved.", p)
     p.character("john").heading_deg = 90.0  # facing +X
     _composed("John sat on the chair.", p)
     chair = p.prop("chair1")
-    assert chair.position == pytest.approx((0.6, 0.0, 0.0))
-    assert _faces(p, "chair1", "john") == pytest.approx(1.0)
+    sit_back = -builtin_library()["sit_down"].advance_m[2]
+    assert chair.position == pytest.approx((-sit_back, 0.0, 0.0), abs=1e-6)
+    assert chair.heading_deg == pytest.approx(90.0)
+    root = _seated_root(p, "john")
+    assert math.hypot(root[0] - chair.position[0], root[2] - chair.position[2]) < 0.02
 
 
 def test_john_walked_to_the_door_stops_at_its_front_in_the_world() -> None:
