@@ -16,11 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
+from studio.composer.compose import compose
 from studio.core.time import TimeExpr
 from studio.edit import AddCharacter
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.engine.prop_motion import prop_events, prop_places
+from studio.formats.eml_write import to_bytes
 from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.project import Character, Clip, Project
@@ -199,3 +201,13 @@ def _in_frame(s: Scene, character: str, t: float) -> bool:
         return False
     ndc = clip[:3] / clip[3]
     return bool(abs(ndc[0]) < 0.95 and abs(ndc[1]) < 0.95)
+
+
+def test_a_composed_story_is_one_undo_step() -> None:
+    project = Project()
+    before = to_bytes(project)
+    composition = compose(STORIES[0].text, project)
+    composition.macro.do(project)
+    assert len(project.characters) == 2 and any(True for _ in project.clips())
+    composition.macro.undo(project)
+    assert to_bytes(project) == before
