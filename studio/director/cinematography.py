@@ -11,9 +11,12 @@ point and never higher than the chin (so below the head, pitched up); high = 30�
 never lower than the top of the head (pitched down). The camera looks along its -Z with +Y up, as
 a VRML Viewpoint does.
 
-A shot is then placed in its scene (`place_shot`, `shot_camera`): where a prop or another
-character would hide the figure while the shot plays, the camera turns around it or rises
-(studio/director/occlusion.py), and the move says why.
+A shot is then placed in its scene and its time (`place_in_time`, `shot_placement`,
+`shot_camera`): framed where its target is during the shot — turned to the way it faces then,
+raised or lowered with its head when it sits, kneels or lies (studio/director/tracking.py) —
+and, where a prop, a set's wall or another character would hide the figure while the shot
+plays, the camera turns around it, rises or comes closer (studio/director/occlusion.py), and
+the move says why. While the shot plays the camera follows its target's walk on the floor.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ from studio.director.occlusion import (
     placed_points,
     sight_points,
 )
+from studio.director.tracking import figure_during
 from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.sites import body_sites
@@ -239,25 +243,36 @@ class PlacedShot:
 
 
 def shot_move(
-    character: Character, shot: ShotDistance, angle: CameraAngle, sight: Sight | None
+    character: Character,
+    shot: ShotDistance,
+    angle: CameraAngle,
+    sight: Sight | None,
+    lift_m: float = 0.0,
 ) -> tuple[Float, Float, CameraMove]:
-    """(camera (3,), look-at point (3,), move) of the shot framed at the character's placement,
-    moved (if need be) to the nearest place from which nothing in `sight` hides the figure."""
-    eye, look = placed_points(character, _local_framing(character, shot, angle))
+    """(camera (3,), look-at point (3,), move) of the shot framed at the character's placement
+    (its head `lift_m` above standing height), moved (if need be) to the nearest place from
+    which nothing in `sight` hides the figure."""
+    up = np.array([0.0, lift_m, 0.0])
+    eye, look = placed_points(character, _local_framing(character, shot, angle)) + up
     if sight is None or sight.empty:
         return eye, look, CameraMove()
-    moved, move = clear_view(eye, look, sight_points(character), sight)
+    moved, move = clear_view(eye, look, sight_points(character) + up, sight)
     return moved, look, move
 
 
 def place_shot(
-    character: Character, shot: ShotDistance, angle: CameraAngle, sight: Sight | None
+    character: Character,
+    shot: ShotDistance,
+    angle: CameraAngle,
+    sight: Sight | None,
+    lift_m: float = 0.0,
 ) -> PlacedShot:
-    """The shot framed at the character's placement, moved (if need be) to the nearest place
-    from which nothing in `sight` hides the figure; None or an empty sight: the framing."""
-    eye, look, move = shot_move(character, shot, angle, sight)
+    """The shot framed at the character's placement (its head `lift_m` above standing height),
+    moved (if need be) to the nearest place from which nothing in `sight` hides the figure;
+    None or an empty sight: the framing."""
+    eye, look, move = shot_move(character, shot, angle, sight, lift_m)
     if not move.moved:
-        return PlacedShot(frame_character(character, shot, angle), move)
+        return PlacedShot(frame_character(character, shot, angle, (0.0, lift_m, 0.0)), move)
     moved = ShotCamera(
         (float(eye[0]), float(eye[1]), float(eye[2])),
         orientation_towards(look - eye),
@@ -267,25 +282,65 @@ def place_shot(
     return PlacedShot(moved, move)
 
 
+@dataclass(frozen=True)
+class TimedShot:
+    """A shot placed over its time: its camera (before the target's walk moves it), how it
+    moved off what hides the target, and the figure and head height it was framed at."""
+
+    placed: PlacedShot
+    figure: Character
+    lift_m: float
+
+    @property
+    def reframed(self) -> bool:
+        """Whether it is framed otherwise than at the character's placement, standing."""
+        return bool(self.placed.move.moved or self.lift_m)
+
+
+def place_in_time(
+    character: Character,
+    shot: ShotDistance,
+    angle: CameraAngle,
+    around: Surroundings,
+    span_s: tuple[float, float] | None,
+) -> TimedShot:
+    """The shot of `character` over `span_s` (project seconds): framed where the figure is
+    during it (its heading; its head's height, but for a long shot, which frames the floor
+    up), moved off whatever would hide it."""
+    figure, lift = figure_during(around.tracks, character, span_s)
+    if shot is ShotDistance.LONG:
+        lift = 0.0  # floor to skull top: it holds the figure standing, seated or lying
+    sight = None if around.empty else around.around(character.id, span_s)
+    placed = place_shot(figure, shot, angle, sight, lift)
+    return TimedShot(placed, figure, lift)
+
+
 def shot_placement(
     project: Project,
     clip: Clip,
     schedule: Schedule | None = None,
     surroundings: Surroundings | None = None,
 ) -> PlacedShot:
-    """Where a camera clip films from, its target at its placement: the framing, moved off
-    whatever would hide the target while the clip plays (on `schedule`, the project's resolved
-    one when not given)."""
+    """Where a camera clip films from, before its target's walk moves it: framed where the
+    target is during the clip, moved off whatever would hide it while the clip plays (on
+    `schedule`, the project's resolved one when not given)."""
+    return _timed(project, clip, schedule, surroundings).placed
+
+
+def _timed(
+    project: Project,
+    clip: Clip,
+    schedule: Schedule | None,
+    surroundings: Surroundings | None,
+) -> TimedShot:
     content = clip.content
     if not isinstance(content, CameraShotContent):
         raise TypeError(f"clip {clip.id} is not a camera shot")
     character = shot_target(project, content.target)
     around = surroundings or Surroundings(project, schedule)
-    if around.empty:
-        return PlacedShot(frame_character(character, content.shot, content.angle), CameraMove())
     span = around.schedule.clip_ranges.get(clip.id)
-    sight = around.around(character.id, (span.start_s, span.end_s) if span else None)
-    return place_shot(character, content.shot, content.angle, sight)
+    when = (span.start_s, span.end_s) if span else None
+    return place_in_time(character, content.shot, content.angle, around, when)
 
 
 def shot_camera(
@@ -296,21 +351,46 @@ def shot_camera(
     schedule: Schedule | None = None,
 ) -> ShotCamera:
     """The camera of a camera clip at project time `t`. Characters are framed where they are
-    placed; a caller that evaluated the body passes the root's travel at `t` as `root_offset_m`
-    (the camera follows it). Where something would hide the target during the clip, the camera
-    films from the nearest clear place instead (`shot_placement`, on `schedule`)."""
+    during the clip; a caller that evaluated the body passes the root's travel on the floor
+    at `t` as `root_offset_m` (the camera follows it). Where something would hide the target
+    during the clip, the camera films from the nearest clear place instead (`shot_placement`,
+    on `schedule`)."""
     content = clip.content
     if not isinstance(content, CameraShotContent):
         raise TypeError(f"clip {clip.id} is not a camera shot")
-    character = shot_target(project, content.target)
-    placed = shot_placement(project, clip, schedule)
-    if not placed.move.moved:
-        return frame_character(character, content.shot, content.angle, root_offset_m)
-    c, d = placed.camera, np.asarray(root_offset_m, np.float64)
-    position, look = np.array(c.position_m) + d, np.array(c.look_at_m) + d
+    timed = _timed(project, clip, schedule, None)
+    if not timed.reframed:
+        return frame_character(timed.figure, content.shot, content.angle, root_offset_m)
+    return moved_camera(timed.placed.camera, root_offset_m)
+
+
+def moved_camera(camera: ShotCamera, offset_m: Vec3 | Float) -> ShotCamera:
+    """The camera carried along by `offset_m` (its target's walk), turned alike."""
+    d = np.asarray(offset_m, np.float64)
+    position, look = np.array(camera.position_m) + d, np.array(camera.look_at_m) + d
     return ShotCamera(
         (float(position[0]), float(position[1]), float(position[2])),
-        c.orientation,
+        camera.orientation,
         (float(look[0]), float(look[1]), float(look[2])),
-        c.field_of_view_rad,
+        camera.field_of_view_rad,
     )
+
+
+def in_view(
+    camera: ShotCamera, travel_m: Float, points_m: Float, fill: float = 1.0
+) -> NDArray[np.bool_]:
+    """(K,) whether each of `points_m` (K, 3) is in the picture of the camera carried by
+    `travel_m` (K, 3): in front of it and within `fill` of the half field of view both across
+    and up (the field of view is the picture's smaller angle, so this holds for any picture
+    at least as wide as it is tall)."""
+    eyes = np.asarray(camera.position_m) + travel_m
+    forward = camera.forward
+    up = quat.rotate(np.array(camera.orientation), np.array([0.0, 1.0, 0.0]))
+    right = np.cross(forward, up)
+    v = points_m - eyes
+    depth = v @ forward
+    limit = math.tan(camera.field_of_view_rad / 2.0) * fill
+    with np.errstate(divide="ignore", invalid="ignore"):
+        across, high = np.abs(v @ right) / depth, np.abs(v @ up) / depth
+    inside: NDArray[np.bool_] = (depth > 1e-6) & (across <= limit) & (high <= limit)
+    return inside

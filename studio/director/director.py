@@ -3,16 +3,19 @@ and writes the camera, light and music tracks that present it, as one undoable e
 
 Focus (rules table `timing`): priorities are sampled at `sample_hz` (10 Hz). What opens a span
 (the first shot between pinned ones, a span's first light cue, the first music) is decided
-`settle_s` (0.5 s) in, so that an emotion elicited at the very start shapes it. A shot lasts at
-least `min_shot_s` (2 s); after that, a challenger takes the focus when its priority beats the
-current focus's by `switch_margin` (0.15), so near-equal priorities never flicker. Within the
-focus, a new shot starts (again no sooner than `min_shot_s`) when the framing changes: a
-dialogue's speaker changes, or the focused point's strongest emotion calls for another distance
-or angle. A shot films a character: the character itself, a dialogue's current speaker, the
+`settle_s` (0.5 s) in, so that an emotion elicited at the very start shapes it. Just after an
+onset (a line or a body clip starts, within `onset_window_s`) the camera goes to whom it
+concerns at once: a cut if the shot playing has lasted `min_cut_s`, else that young shot
+becomes the new one. Otherwise a shot lasts at least `min_shot_s` (2 s); after that, a
+challenger takes the focus when its priority beats the current focus's by `switch_margin`
+(0.15), so near-equal priorities never flicker, and within the focus a new shot starts when
+the focused point's strongest emotion calls for another distance or angle. A shot films a character: the character itself, a dialogue's current speaker, the
 scenery's first character (always a long shot). Pinned shots on the camera track stay, and the
-director fills only the time between them. Where a prop or another character would hide the
-filmed figure during a shot, its camera films from the nearest clear place instead
-(studio/director/occlusion.py), and the shot's rule says so.
+director fills only the time between them. Each shot is then framed where its target is
+while it plays, cut where the target turns far, widened where its head would leave the picture
+(studio/director/placing.py), and where a prop, a set's wall or another character would hide
+the filmed figure, its camera films from the nearest clear place instead
+(studio/director/occlusion.py); the shot's rule says so.
 
 Lights: a cue (key, fill and back clip) per shot, and a new one within a shot when the filmed
 point's strongest emotion changes or its intensity moves by `light_step`, at most one per
@@ -24,14 +27,13 @@ from __future__ import annotations
 
 import bisect
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from studio.core.time import TimeExpr
-from studio.director.cinematography import shot_move, shot_target
 from studio.director.emotion import (
     EmotionKey,
     EmotionTimeline,
@@ -41,7 +43,7 @@ from studio.director.emotion import (
 )
 from studio.director.lighting import light_contents
 from studio.director.music import MusicLibrary, project_seed
-from studio.director.occlusion import Surroundings
+from studio.director.placing import placed_shots
 from studio.director.poi import POIKind, SampledPOIs, sample_points
 from studio.director.rules import DirectorRules, rules_for
 from studio.edit import Command, InsertClip, Macro, RemoveClip
@@ -109,6 +111,12 @@ class _Samples:
         self.level: list[list[float]] = np.array(value).reshape(len(sp.pois), -1).T.tolist()
         self.target: list[list[int]] = sp.target.T.tolist()
         self.settle = round(rules.timing.get("settle_s", 0.0) * rules.timing["sample_hz"])
+        window = rules.timing.get("onset_window_s", 0.0)
+        onsets = sp.onsets_s
+        # A sample is just after an onset when a line or body clip began within the window.
+        after = np.searchsorted(onsets, sp.times + EPS, side="right")
+        before = np.searchsorted(onsets, sp.times - window + EPS, side="right")
+        self.recent: list[bool] = (after > before).tolist()
 
     def settled(self, ks: range) -> int:
         """The sample whose state opens a span: `settle_s` in, so that what is elicited at its
@@ -148,6 +156,7 @@ def _shots_between(
     in focus at each sample into `focus_at`."""
     timing = s.rules.timing
     min_shot, margin = timing["min_shot_s"], timing["switch_margin"]
+    min_cut = timing.get("min_cut_s", min_shot)
     ks = _sample_range(s.times, a, b)
     focus = s.best[ks[0]]
     frame, start, shot_focus = s.framing(focus, s.settled(ks), cast), a, focus
@@ -155,8 +164,20 @@ def _shots_between(
     focus_at[ks[0]] = focus
     for k in ks[1:]:
         t = s.times[k]
-        if t - start >= min_shot - EPS:
-            best, p = s.best[k], s.priority[k]
+        best, p = s.best[k], s.priority[k]
+        onset = _onset_framing(s, k, focus, frame[0], cast)
+        if onset is not None:
+            # A line or a body clip just began and moves the camera to whom it concerns: at
+            # once. A shot too young to cut from becomes the new one (no flash cut).
+            focus, new = onset
+            if t - start >= min_cut - EPS:
+                shots.append(Shot(start, t, shot_focus, *frame))
+                start = t
+            else:
+                for j in _sample_range(s.times, start, t):
+                    focus_at[j] = focus
+            frame, shot_focus = new, focus
+        elif t - start >= min_shot - EPS:
             if best != focus and p[best] >= p[focus] + margin - EPS:
                 focus = best
             new = s.framing(focus, k, cast)
@@ -166,6 +187,20 @@ def _shots_between(
         focus_at[k] = focus
     shots.append(Shot(start, b, shot_focus, *frame))
     return shots
+
+
+def _onset_framing(
+    s: _Samples, k: int, focus: int, target: str, cast: list[str]
+) -> tuple[int, tuple[str, ShotDistance, CameraAngle, str]] | None:
+    """Just after an onset: the point to film and its framing when they film someone else
+    than `target` (the highest point when it is above the focus at all, else the focus's new
+    target, as a dialogue's next speaker); None otherwise."""
+    if not s.recent[k]:
+        return None
+    best, p = s.best[k], s.priority[k]
+    chosen = best if best != focus and p[best] > p[focus] + EPS else focus
+    new = s.framing(chosen, k, cast)
+    return (chosen, new) if new[0] != target else None
 
 
 def free_spans(duration_s: float, pinned: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -304,35 +339,12 @@ def plan(
         for a, b in free_spans(duration, [(x.start_s, x.end_s) for x in shots]):
             shots += _shots_between(s, a, b, cast, focus_at)
     shots.sort(key=lambda x: x.start_s)
-    shots = _placed(project, schedule, shots)
+    shots = placed_shots(project, schedule, shots, r)
     spans = [(x.start_s, x.end_s) for x in shots] or [(0.0, duration)]
     lights = _light_cues(s, spans, focus_at)
     lib = library if library is not None else MusicLibrary.catalogue()
     music = _music_cues(s, duration, focus_at, lib, project_seed(project))
     return DirectorPlan(tuple(shots), tuple(lights), tuple(music), sp, kept)
-
-
-def _placed(project: Project, schedule: Schedule, shots: list[Shot]) -> list[Shot]:
-    """The shots, each new one's rule saying where its camera moved so that nothing hides its
-    target while it plays (the renderers place the camera the same way, from the clip)."""
-    around = Surroundings(project, schedule)
-    if around.empty:
-        return shots
-    notes: dict[tuple[object, ...], str] = {}
-    out = []
-    for shot in shots:
-        if shot.pinned:
-            out.append(shot)
-            continue
-        character = shot_target(project, shot.target)
-        sight = around.around(character.id, (shot.start_s, shot.end_s))
-        # Where nobody walks, every shot of a kind is placed alike: once is enough.
-        key = (character.id, shot.shot, shot.angle, None if around.moving else sight.key)
-        if around.moving or key not in notes:
-            notes[key] = shot_move(character, shot.shot, shot.angle, sight)[2].note
-        note = notes[key]
-        out.append(replace(shot, rule=f"{shot.rule}; {note}") if note else shot)
-    return out
 
 
 class _Ids:

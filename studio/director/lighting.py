@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from studio.director.cinematography import ShotCamera, Vec3, frame_character, shot_camera
 from studio.director.emotion import VALENCE_SIGN
 from studio.director.rules import Color, DirectorRules
+from studio.director.tracking import tracks_for
 from studio.model.content import LightContent
 from studio.model.kinds import CameraAngle, Emotion, LightRole, ShotDistance
 from studio.model.project import Character, Clip, Project
@@ -117,9 +118,19 @@ def _active(project: Project, schedule: Schedule, track_id: str, t: float) -> li
 
 def camera_at(project: Project, schedule: Schedule, t: float) -> ShotCamera:
     """The camera of the shot playing at `t` (a medium eye-level shot of the first character
-    when none plays)."""
+    when none plays), as the preview and the exports show it: placed for its target's
+    whereabouts during the shot and carried along by its walk."""
     shots = _active(project, schedule, "camera", t)
-    return shot_camera(project, shots[-1], t) if shots else default_camera(project)
+    if not shots:
+        return default_camera(project)
+    clip = shots[-1]
+    target = getattr(clip.content, "target", "")
+    offset = (0.0, 0.0, 0.0)
+    for c in project.characters:
+        if c.id == target:
+            x, _, z = (float(v) for v in tracks_for(project, schedule).travel(c, np.array([t]))[0])
+            offset = (x, 0.0, z)
+    return shot_camera(project, clip, t, offset, schedule)
 
 
 def lights_at(project: Project, schedule: Schedule, t: float) -> list[PlacedLight]:

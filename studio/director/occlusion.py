@@ -12,19 +12,34 @@ left before right, keeping its distance and height), else rises over it (`RAISE_
 keeping its distance), and takes the first clear place. With none clear all the time, it
 takes the one hidden the least, if that is at most half as long as from the framing; else it
 stays. `CameraMove.note` says which.
+
+Sets: a set's walls are boxes of their own (its floor hides nothing), read from the catalogue
+geometry. A figure standing in an interior set is filmed from in front of its back wall and
+between its side walls (studio/director/sets.py): other places count as hidden by the set's
+walls, and the places tried then include the set's open front (and ±30°, ±60° about it),
+before rising over the walls; last, the framing and the front come closer (`CLOSER_SHARES`), so
+a camera never stands behind or inside a wall.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
+from studio.director.sets import (
+    CLOSER_SHARES,
+    FRONT_TURNS_DEG,
+    FilmedSet,
+    filmed_sets,
+    front_turn_deg,
+)
+from studio.director.tracking import FigureTracks, tracks_for
 from studio.engine import quaternion as quat
-from studio.engine.evaluate import Evaluator
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import builtin_library
 from studio.engine.props import UnknownPropError, catalogue, rest_transform
@@ -42,8 +57,6 @@ MAX_ELEVATION_DEG = 80.0
 """A raised camera stops short of looking straight down."""
 SAMPLE_STEP_S = 0.25
 MAX_SAMPLES = 241
-TRAVEL_HZ = 20.0
-"""Walks are worked out at this rate once per project and read in between (a millimetre off)."""
 SIGHT_JOINTS = ("skullbase", "vt6")
 """Head and chest; an LOA1 figure, without vt6, is seen at its shoulders' midpoint instead."""
 FIGURE_MARGIN_M = 0.1
@@ -54,6 +67,8 @@ CANDIDATES: tuple[tuple[float, float], ...] = (
     *((0.0, r) for r in RAISE_STEPS_DEG),
 )
 """(turn left deg, raise deg) in the order tried: the placement itself first, the nearest next."""
+Candidate = tuple[float, float, float]
+"""(turn left deg, raise deg, share of the distance kept)."""
 
 
 @dataclass(frozen=True)
@@ -70,10 +85,12 @@ class CameraMove:
     """Whether the view is clear where the camera ended up, all the time."""
     hidden_share: float = 0.0
     """Of a move that is not clear, the share of the sampled times the view is still hidden."""
+    distance_share: float = 1.0
+    """Of the framing's distance from the point looked at, what the camera keeps."""
 
     @property
     def moved(self) -> bool:
-        return bool(self.turn_deg or self.raise_deg)
+        return bool(self.turn_deg or self.raise_deg or self.distance_share != 1.0)
 
     @property
     def note(self) -> str:
@@ -84,9 +101,14 @@ class CameraMove:
             return f"kept: {self.blocker} blocks the view from every side tried"
         if self.turn_deg:
             side = "left" if self.turn_deg > 0 else "right"
-            note = f"moved {abs(self.turn_deg):g}° {side}: {self.blocker} blocked the view"
+            note = f"moved {abs(self.turn_deg):g}° {side}"
+        elif self.raise_deg:
+            note = f"raised {self.raise_deg:g}°"
         else:
-            note = f"raised {self.raise_deg:g}°: {self.blocker} blocked the view"
+            note = "kept its side"
+        if self.distance_share != 1.0:
+            note += f", {100 * self.distance_share:.0f}% as far"
+        note += f": {self.blocker} blocked the view"
         if not self.clear:
             note += f" (it still does {100 * self.hidden_share:.0f}% of the time)"
         return note
@@ -112,6 +134,8 @@ class Sight:
     travel_m: Float
     """(K, 3) how far the filmed figure has walked from its placement (y 0): the camera too."""
     boxes: Boxes
+    sets: tuple[FilmedSet, ...] = ()
+    """The interior sets of the scene: a figure in one is filmed from its open side."""
 
     @property
     def empty(self) -> bool:
@@ -182,7 +206,9 @@ def _prop_boxes(project: Project) -> list[tuple[str, Float, Float, Float]]:
         name = f"the {prop.name or prop.kind}"
         place = rest_transform(prop)
         axes = quat.to_matrix(place.rotation)
-        for p in entry.geometry:
+        # A set's floor is under everyone's feet: it hides nothing, and a camera on it is
+        # not inside it. Its walls and fixtures are boxes of their own.
+        for p in (q for q in entry.geometry if q.part != "floor"):
             size = np.array(p.size_m)
             if p.shape == "sphere":
                 size = np.full(3, size[0])
@@ -214,9 +240,8 @@ class Surroundings:
         self._props = _prop_boxes(project)
         self._figures = {c.id: _figure_box(c) for c in project.characters}
         self._moving = frozenset(c.id for c in project.characters if _walks(project, c))
-        self._evaluator: Evaluator | None = None
         self._sights: dict[tuple[str, bytes], Sight] = {}
-        self._tables: dict[str, tuple[Float, Float]] = {}
+        self.sets = filmed_sets(project)
 
     @property
     def empty(self) -> bool:
@@ -234,6 +259,11 @@ class Surroundings:
             self._schedule = resolve(self.project)
         return self._schedule
 
+    @property
+    def tracks(self) -> FigureTracks:
+        """Where every figure is over time (the evaluator's poses), shared per project state."""
+        return tracks_for(self.project, self.schedule)
+
     def sample_times(self, span_s: tuple[float, float] | None) -> Float:
         """Times to check a view at over `span_s`: one (any) when nobody walks."""
         if span_s is None or not self._moving:
@@ -246,37 +276,10 @@ class Surroundings:
 
     def travel(self, character_id: str, times_s: Float) -> Float:
         """(K, 3) world offset of the character's root from its placement on the floor at
-        each time, as the evaluator moves it (y 0), between `TRAVEL_HZ` samples of it."""
-        out = np.zeros((len(times_s), 3))
+        each time, as the evaluator moves it (y 0), read between samples of it."""
         if character_id not in self._moving:
-            return out
-        grid, table = self._travel_table(character_id)
-        out[:, 0] = np.interp(times_s, grid, table[:, 0])
-        out[:, 2] = np.interp(times_s, grid, table[:, 2])
-        return out
-
-    def _travel_table(self, character_id: str) -> tuple[Float, Float]:
-        """The character's travel (as `Evaluator.pose` adds it up) at `TRAVEL_HZ` over the
-        project, worked out once: a clip's travel only over its own time, then held."""
-        if character_id in self._tables:
-            return self._tables[character_id]
-        if self._evaluator is None:
-            self._evaluator = Evaluator(self.project, builtin_library(), self.schedule)
-        plan = self._evaluator.plans[character_id]
-        count = math.ceil(self.schedule.duration_s * TRAVEL_HZ) + 2
-        grid = np.arange(count) / TRAVEL_HZ
-        local = np.zeros((count, 3))
-        for p in plan.clips:
-            if p.motion.translation is None:
-                continue
-            i0 = min(math.ceil(p.start_s * TRAVEL_HZ), count)
-            i1 = min(max(math.floor(p.end_s * TRAVEL_HZ) + 1, i0), count)
-            local[i0:i1] += p.root_offset(grid[i0:i1])
-            local[i1:] += p.root_offset(np.array([p.end_s]))[0]
-        world: Float = local @ _heading(plan.character).T
-        world[:, 1] = 0.0
-        self._tables[character_id] = (grid, world)
-        return grid, world
+            return np.zeros((len(times_s), 3))
+        return self.tracks.travel(self.project.character(character_id), times_s)
 
     def around(self, target_id: str, span_s: tuple[float, float] | None) -> Sight:
         """What stands around the figure `target_id` over the times of `span_s`."""
@@ -305,7 +308,7 @@ class Surroundings:
             np.array(axes, np.float64).reshape(-1, 3, 3),
             np.stack(centres, axis=1) if centres else np.zeros((len(times), 0, 3)),
         )
-        return Sight(times, self.travel(target_id, times), boxes)
+        return Sight(times, self.travel(target_id, times), boxes, self.sets)
 
 
 @dataclass(frozen=True)
@@ -383,21 +386,26 @@ def blockers(eyes_m: Float, targets_m: Float, boxes: Boxes) -> list[str | None]:
     return [b.blocker for b in blocking(eyes_m, targets_m, boxes)]
 
 
-def choose(found: list[Blocking]) -> tuple[int, CameraMove]:
-    """The candidate to film from, given each of `CANDIDATES`' blocking: the first clear one;
-    none clear, the one hidden the fewest times if that is at most half the framing's (the
-    share still hidden goes into the move); else the framing (0), which says it stays."""
+def choose(
+    found: list[Blocking], candidates: Sequence[tuple[float, ...]] = CANDIDATES
+) -> tuple[int, CameraMove]:
+    """The candidate to film from, given each of `candidates`' blocking ((turn, raise) or
+    (turn, raise, distance share)): the first clear one; none clear, the one hidden the fewest
+    times if that is at most half the framing's (the share still hidden goes into the move);
+    else the framing (0), which says it stays."""
     first = found[0]
     if first.blocker is None:
         return 0, CameraMove()
     counts = [int(b.hidden.sum()) for b in found]
     best = int(np.argmin(counts))
-    turn, lift = CANDIDATES[best]
+    turn, lift, *rest = candidates[best]
+    kept = rest[0] if rest else 1.0
     if counts[best] == 0:
-        return best, CameraMove(turn, lift, first.blocker)
+        return best, CameraMove(turn, lift, first.blocker, distance_share=kept)
     if 2 * counts[best] <= counts[0]:
         share = counts[best] / len(first.hidden)
-        return best, CameraMove(turn, lift, first.blocker, clear=False, hidden_share=share)
+        move = CameraMove(turn, lift, first.blocker, False, share, kept)
+        return best, move
     return 0, CameraMove(blocker=first.blocker, clear=False)
 
 
@@ -419,16 +427,60 @@ def orbited(eye_m: Float, look_m: Float, turn_deg: float, raise_deg: float) -> F
     return moved
 
 
+def _set_candidates(
+    eye_m: Float, look_m: Float, targets_m: Float, sets: tuple[FilmedSet, ...]
+) -> tuple[list[Candidate], list[Candidate], list[tuple[FilmedSet, NDArray[np.bool_]]]]:
+    """The extra places to try for a target standing in an interior set: on its open front
+    side, and (last) closer; and for each such set the sampled times (K,) the target stands in
+    it. Closer places are tried for any target (a wall right behind the camera)."""
+    held = [(s, s.holds(targets_m[:, 0])) for s in sets]
+    held = [(s, inside) for s, inside in held if inside.any()]
+    fronts: list[Candidate] = []
+    for filmed, _ in held[:1]:
+        front = front_turn_deg(filmed, eye_m, look_m)
+        fronts += [(front + d, 0.0, 1.0) for d in FRONT_TURNS_DEG]
+    closer = [(t, 0.0, share) for share in CLOSER_SHARES for t, _, _ in [(0.0, 0.0, 1.0), *fronts]]
+    return fronts, closer, held
+
+
+def _outside_sets(
+    eyes_m: Float, held: list[tuple[FilmedSet, NDArray[np.bool_]]], found: list[Blocking]
+) -> list[Blocking]:
+    """Each candidate's blocking, with the times it stands behind or beside the walls of a set
+    its target stands in counted as hidden (by those walls)."""
+    out = []
+    for c, b in enumerate(found):
+        hidden, blocker, first = b.hidden.copy(), b.blocker, b.first
+        for filmed, inside in held:
+            behind = inside & ~filmed.filmable_from(eyes_m[c])
+            if behind.any():
+                k = int(np.argmax(behind))
+                if blocker is None or k < first:
+                    blocker, first = f"{filmed.name}'s walls", k
+                hidden |= behind
+        out.append(Blocking(hidden, blocker, first))
+    return out
+
+
 def clear_view(
     eye_m: Float, look_m: Float, points_m: Float, sight: Sight
 ) -> tuple[Float, CameraMove]:
-    """The nearest clear place (by `choose`, among `CANDIDATES`) for a camera at `eye_m`
-    looking at `look_m` to see `points_m` (P, 3) of its target from, following its travel."""
+    """The nearest clear place (by `choose`, among `CANDIDATES` and, for a target in an
+    interior set, its open front and closer places) for a camera at `eye_m` looking at
+    `look_m` to see `points_m` (P, 3) of its target from, following its travel."""
     targets = points_m[None] + sight.travel_m[:, None]
-    first = blocking((eye_m + sight.travel_m)[None], targets, sight.boxes)
+    fronts, closer, held = _set_candidates(eye_m, look_m, targets, sight.sets)
+    # In a set its open front comes before rising over the walls for a view from above.
+    turns = [(t, r, 1.0) for t, r in CANDIDATES if not r]
+    candidates = turns + fronts + [(t, r, 1.0) for t, r in CANDIDATES if r] + closer
+    path = eye_m + sight.travel_m
+    first = _outside_sets(path[None], held, blocking(path[None], targets, sight.boxes))
     if first[0].blocker is None:
         return eye_m, CameraMove()
-    eyes = np.array([eye_m, *(orbited(eye_m, look_m, t, r) for t, r in CANDIDATES[1:])])
-    found = first + blocking(eyes[1:, None] + sight.travel_m[None], targets, sight.boxes)
-    best, move = choose(found)
+    eyes = np.array(
+        [look_m + share * (orbited(eye_m, look_m, t, r) - look_m) for t, r, share in candidates]
+    )
+    walked = eyes[1:, None] + sight.travel_m[None]
+    found = first + _outside_sets(walked, held, blocking(walked, targets, sight.boxes))
+    best, move = choose(found, candidates)
     return eyes[best], move

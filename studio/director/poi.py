@@ -3,15 +3,19 @@ scenery), each with a priority and an emotional state over time.
 
 Priorities (weights from the rules table's `priority` section, docs/director.md):
 - scenery: `scenery`, constant: the lowest base, it wins only when nobody else is there;
-- character: `character` + `speaking` while one of its speech clips plays + `emotion` × the
-  intensity of its strongest emotion;
+- character: `character` + `speaking` while one of its speech clips plays + `acting` while one
+  of its body clips plays (walks, waves, sits) + `newest_action` while the latest-started body
+  clip still playing is its own + `emotion` × the intensity of its strongest emotion. `speaking`
+  outweighs all the others together, so a speaker is always the strongest character;
 - dialogue: while active (from its first line's start to its last line's end), the highest of
   its participants' priorities + `dialogue_bonus`, so it stays above them; 0 outside.
 
 A dialogue is a stretch of speech between characters: speech clips that follow one another
-within `timing.dialogue_gap_s` (2 s) form a stretch, and a stretch with two or more speakers is
-a dialogue. A dialogue's or the scenery's emotional state (intensities and mood) is the average
-of its participants'.
+within `timing.dialogue_gap_s` form a stretch, and a stretch with two or more speakers is a
+dialogue. It films whoever speaks (shot/reverse-shot); between its lines, the participant with
+the highest priority (the one who reacts: looks, gestures, feels), the next speaker on a tie.
+A dialogue's or the scenery's emotional state (intensities and mood) is the average of its
+participants'.
 """
 
 from __future__ import annotations
@@ -24,7 +28,8 @@ from numpy.typing import NDArray
 
 from studio.director.emotion import EMOTIONS, EmotionTimeline, mood, valence
 from studio.director.rules import DirectorRules
-from studio.model.content import SpeechContent
+from studio.model.content import AnimationContent, SpeechContent
+from studio.model.kinds import TrackKind
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 
@@ -65,6 +70,29 @@ class PointOfInterest:
         if not self.turns:
             return None
         return self.turns[0].start_s, max(t.end_s for t in self.turns)
+
+
+@dataclass(frozen=True)
+class Action:
+    """One body clip of a character (a walk, a wave, a sit): from when to when (project s)."""
+
+    clip_id: str
+    character_id: str
+    start_s: float
+    end_s: float
+
+
+def body_actions(project: Project, schedule: Schedule) -> list[Action]:
+    """Every scheduled body clip of the cast, by start time."""
+    actions = []
+    for track in project.tracks:
+        if track.character_id is None or track.kind is not TrackKind.BODY:
+            continue
+        for clip in track.clips:
+            span = schedule.clip_ranges.get(clip.id)
+            if isinstance(clip.content, AnimationContent) and span is not None:
+                actions.append(Action(clip.id, track.character_id, span.start_s, span.end_s))
+    return sorted(actions, key=lambda a: (a.start_s, a.end_s, a.clip_id))
 
 
 def speech_turns(project: Project, schedule: Schedule) -> list[SpeechTurn]:
@@ -128,6 +156,8 @@ class SampledPOIs:
     """(P, N) running valence average."""
     target: Index
     """(P, N) index in the cast of the character to film for each point (-1: nobody)."""
+    onsets_s: Float
+    """Start times of every line and body clip (sorted): moments the audience looks at."""
 
     def index(self, poi_id: str) -> int:
         for i, p in enumerate(self.pois):
@@ -144,13 +174,38 @@ def _spans(times: Float, spans: list[tuple[float, float]]) -> NDArray[np.bool_]:
     return inside
 
 
-def _dialogue_target(poi: PointOfInterest, cast: list[str], times: Float) -> Index:
-    """The current speaker: whoever's line started last (the first speaker before any)."""
+def _dialogue_target(
+    poi: PointOfInterest, cast: list[str], times: Float, char_priority: Float
+) -> Index:
+    """Whoever speaks (the latest-started line playing); between lines, the participant with
+    the highest priority, the last speaker on a tie (the first speaker before any line)."""
     starts = np.array([t.start_s for t in poi.turns])
     speaker = np.array([cast.index(t.character_id) for t in poi.turns], np.intp)
-    turn = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(starts) - 1)
-    target: Index = speaker[turn]
+    last = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(starts) - 1)
+    members = np.array([cast.index(c) for c in poi.participants], np.intp)
+    p = char_priority[members]  # (M, N)
+    # A tie keeps the last speaker: its row wins by a hair.
+    p = p + 1e-6 * (members[:, None] == speaker[last][None, :])
+    target: Index = members[np.argmax(p, axis=0)]
+    for turn, who in zip(poi.turns, speaker.tolist(), strict=True):
+        target[_spans(times, [(turn.start_s, turn.end_s)])] = who
     return target
+
+
+def _action_priority(
+    actions: list[Action], cast: list[str], times: Float, w: dict[str, float]
+) -> Float:
+    """(C, N) what acting adds to each character: `acting` while one of its body clips plays,
+    `newest_action` more while the latest-started clip playing anywhere is its own."""
+    latest = np.full((len(cast), len(times)), -np.inf)
+    for a in actions:
+        playing = _spans(times, [(a.start_s, a.end_s)])
+        row = cast.index(a.character_id)
+        latest[row] = np.where(playing, np.maximum(latest[row], a.start_s), latest[row])
+    acting = np.isfinite(latest)
+    newest = acting & (latest >= latest.max(axis=0, initial=-np.inf) - 1e-9)
+    out: Float = w.get("acting", 0.0) * acting + w.get("newest_action", 0.0) * newest
+    return out
 
 
 def sample_points(
@@ -170,7 +225,13 @@ def sample_points(
     speaking = np.array(
         [_spans(times, [(t.start_s, t.end_s) for t in turns if t.character_id == c]) for c in cast]
     ).reshape(len(cast), n)
-    char_priority = w["character"] + w["speaking"] * speaking + w["emotion"] * chars.max(axis=1)
+    actions = body_actions(project, schedule)
+    char_priority = (
+        w["character"]
+        + w["speaking"] * speaking
+        + w["emotion"] * chars.max(axis=1)
+        + _action_priority(actions, cast, times, dict(w))
+    )
     tau = rules.mood_time_constant_s
     char_mood = np.array([mood(valence(i), times, tau) for i in chars]).reshape(len(cast), n)
     empty = np.zeros((e, n))
@@ -189,7 +250,7 @@ def sample_points(
             on = _spans(times, [span]) | (times == span[1])
             best = char_priority[members].max(axis=0) + w["dialogue_bonus"]
             priority.append(np.where(on, best, 0.0))
-            targets.append(_dialogue_target(poi, cast, times))
+            targets.append(_dialogue_target(poi, cast, times, char_priority))
         else:
             priority.append(np.full(n, w["scenery"]))
             targets.append(np.full(n, first, np.intp))
@@ -200,4 +261,5 @@ def sample_points(
         np.array(intensity).reshape(len(pois), e, n),
         np.array(moods).reshape(len(pois), n),
         np.array(targets, np.intp).reshape(len(pois), n),
+        np.array(sorted([t.start_s for t in turns] + [a.start_s for a in actions]), np.float64),
     )

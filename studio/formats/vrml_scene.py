@@ -13,9 +13,10 @@ import numpy as np
 
 from studio import __version__
 from studio.core.atomic import atomic_write_bytes
-from studio.director.cinematography import ShotCamera, place_shot, shot_target
+from studio.director.cinematography import ShotCamera, place_in_time, shot_target
 from studio.director.lighting import three_point_positions
 from studio.director.occlusion import Surroundings
+from studio.director.tracking import figure_during
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.formats.vrml_text import (
@@ -170,12 +171,14 @@ def _framed(
     (fitting and placing a shot is slow: once per shot kind and surroundings)."""
     c = character
     sight = None if around.empty else around.around(c.id, span_s)
-    figure = (c.id, c.loa, c.scale, c.position, c.heading_deg)
-    key = (figure, shot, angle, sight.key if sight is not None else None)
+    turned, lift = figure_during(around.tracks, c, span_s)  # heading, head height then
+    figure = (c.id, c.loa, c.scale, c.position, turned.heading_deg, lift)
+    key = (figure, shot, angle, sight.key if sight is not None else None, span_s)
     if key not in _FRAMED:
         if len(_FRAMED) >= FRAMED_KEPT:
             _FRAMED.clear()
-        _FRAMED[key] = place_shot(character, shot, angle, sight).camera
+        # Framed where the figure is during the shot, as the preview frames it.
+        _FRAMED[key] = place_in_time(character, shot, angle, around, span_s).placed.camera
     return _FRAMED[key]
 
 

@@ -30,6 +30,7 @@ from studio.formats import eml
 from studio.model.content import CameraShotContent, LightContent
 from studio.model.kinds import CameraAngle, LightRole, TrackKind
 from studio.model.project import EmotionKey
+from studio.model.schedule import resolve
 from studio.ui.director_panel import DirectorPanel
 from studio.ui.director_rules import ROW_ROLE
 from studio.ui.session import Session
@@ -149,7 +150,19 @@ def test_a_time_constant_typed_in_its_number_box_paces_the_shots(
     assert panel.direct()
     clips = session.project.track("camera").clips
     assert len(clips) < shots_before
-    assert all((c.duration_s or 0) >= 4.0 - 1e-6 for c in clips[:-1])
+    # The cuts the director chooses wait 4 s; a line's start still cuts to its speaker at once.
+    span = resolve(session.project).clip_ranges
+    lines = [
+        span[c.id].start_s
+        for t in session.project.tracks
+        if t.kind is TrackKind.SPEECH
+        for c in t.clips
+    ]
+    for c in clips[:-1]:
+        assert (
+            span[c.id].duration_s >= 4.0 - 1e-6
+            or min(abs(span[c.id].end_s - s) for s in lines) <= 0.1
+        )
 
 
 @pytest.mark.parametrize(
