@@ -3,14 +3,20 @@
 studio/data/props.json holds one entry per kind of prop:
 
 - ``class``: "small" (handled: cup, ball), "big" (source or goal of an action: table, desk) or
-  "stage" (has an inside: house), as `PropClass` spells them.
+  "stage" (a set the scene plays in: kitchen, garden, house), as `PropClass` spells them.
+- ``set`` (stage props only): "interior" (a room open at its front: kitchen, office) or
+  "exterior" (a garden, a street, or a building seen from outside: house); docs/sets.md.
 - ``geometry``: what an exporter or renderer draws, a list of primitives ``{"shape": "box" |
   "cylinder" | "sphere", "size": [x, y, z], "offset": [x, y, z]}`` in metres. ``size`` is the
   primitive's extent along each axis (a cylinder stands on Y with diameter ``size[0]``; a
-  sphere's diameter is ``size[0]``), ``offset`` its centre.
+  sphere's diameter is ``size[0]``), ``offset`` its centre. Optional: ``color`` [r, g, b]
+  (0..1; drawn in the prop's default colour without), and ``part``, "floor", "wall" or
+  "fixture" (a set's floor it is walked on, the walls that bound it, what stands in it).
 - ``space_sites``: x_front, x_back, x_left, x_right, x_on, x_under and, where the prop has an
   inside, x_in, as positions. x_front etc. lie on the floor where a figure (or another prop)
-  would stand beside the prop; x_on is the top surface; x_under the floor beneath it.
+  would stand beside the prop; x_on is the top surface; x_under the floor beneath it. A set
+  also has x_door (just inside its doorway) and x_outside (about 1.2 m beyond the doorway,
+  outside the set), and its x_in is the middle of its floor.
 - ``grasp_sites`` (name → position) and ``grasps``, the site–purpose pairs: each names a grasp
   site, a purpose ("pick_up", "open", "push", ...), the hand posture of
   studio/data/hand_postures.json it takes, and the ``approach`` space site the actor stands at
@@ -50,8 +56,16 @@ from studio.model.project import Prop
 Float = NDArray[np.float64]
 Vec3 = tuple[float, float, float]
 
-PROP_SPACE_SITES = ("x_front", "x_back", "x_left", "x_right", "x_on", "x_under", "x_in")
+PROP_SPACE_SITES = (
+    *("x_front", "x_back", "x_left", "x_right", "x_on", "x_under", "x_in"),
+    *("x_door", "x_outside"),
+)
 SHAPES = ("box", "cylinder", "sphere")
+PARTS = ("", "floor", "wall", "fixture")
+"""What a primitive is of a set: "" (a plain prop's part), its floor, a wall, a fixture."""
+SETTINGS = ("interior", "exterior")
+SET_SITES = ("x_front", "x_in", "x_door", "x_outside")
+"""The space sites every set has (besides those of every prop)."""
 _Y = np.array([0.0, 1.0, 0.0])
 
 
@@ -94,11 +108,21 @@ class RigidTransform(NamedTuple):
 
 @dataclass(frozen=True)
 class Primitive:
-    """One drawable part of a prop: extent `size_m` (x, y, z) centred at `offset_m`."""
+    """One drawable part of a prop: extent `size_m` (x, y, z) centred at `offset_m`, in its
+    own `color` (r, g, b, 0..1) or the prop's default if None; `part` says what it is of a
+    set (`PARTS`)."""
 
     shape: str
     size_m: Vec3
     offset_m: Vec3
+    color: Vec3 | None = None
+    part: str = ""
+
+    def contains(self, point_m: ArrayLike, margin_m: float = 0.0) -> bool:
+        """Whether a point (3,) of the prop's frame lies within this primitive's bounding box
+        grown by `margin_m` (a cylinder's or sphere's box: walls and floors are boxes)."""
+        d = np.abs(np.asarray(point_m, np.float64) - np.asarray(self.offset_m))
+        return bool(np.all(d <= 0.5 * np.asarray(self.size_m) + margin_m))
 
 
 @dataclass(frozen=True)
@@ -123,6 +147,38 @@ class PropEntry:
     grasp_sites: Mapping[str, Vec3]
     grasps: tuple[GraspPair, ...]
     user_side: str = "x_front"
+    setting: str = ""
+    """A set's "interior" or "exterior" (`SETTINGS`); "" for a prop that is not a set."""
+
+    @property
+    def is_set(self) -> bool:
+        """Whether the prop is a set the scene plays in (a stage prop: kitchen, garden, house)."""
+        return self.prop_class is PropClass.STAGE
+
+    @property
+    def is_interior(self) -> bool:
+        """Whether the set is a room, open at its front (+Z) for a camera in front to see in."""
+        return self.setting == "interior"
+
+    def walls(self) -> tuple[Primitive, ...]:
+        """The boxes that bound a set (walls, hedge, fence, building fronts): solid, to keep
+        cameras and walkers out of; () for a prop that is not a set."""
+        return tuple(p for p in self.geometry if p.part == "wall")
+
+    def floors(self) -> tuple[Primitive, ...]:
+        """The set's floor boxes (walked on; their tops 1-2 cm above the ground)."""
+        return tuple(p for p in self.geometry if p.part == "floor")
+
+    def on_floor(self, point_m: ArrayLike, margin_m: float = 0.0) -> bool:
+        """Whether a point (x, y, z) of the set's frame stands over its floor (height ignored),
+        within `margin_m` of its edge: the set a character at that point is in."""
+        x, _, z = (float(v) for v in np.asarray(point_m, np.float64))
+        return any(f.contains((x, f.offset_m[1], z), margin_m) for f in self.floors())
+
+    def door_sites(self) -> DoorSites:
+        """Where a walker passes the set's doorway, in its frame: `outside` (x_outside) to
+        `inside` (x_door), entering; the other way, leaving."""
+        return DoorSites(self.site("x_outside"), self.site("x_door"))
 
     def site(self, name: str) -> Float:
         """Position (3,) of a space site or grasp site of this prop."""
@@ -183,6 +239,13 @@ class PropEntry:
             (top.offset_m[0], top.offset_m[2]),
             (top.size_m[0] / 2, top.size_m[2] / 2),
         )
+
+
+class DoorSites(NamedTuple):
+    """A set's way in, in its frame (m): x_outside, beyond the doorway, and x_door, inside it."""
+
+    outside: Float
+    inside: Float
 
 
 class TopSurface(NamedTuple):
@@ -271,7 +334,14 @@ def _vec3(values: Any) -> Vec3:
 
 def _entry(kind: str, raw: Mapping[str, Any]) -> PropEntry:
     geometry = tuple(
-        Primitive(p["shape"], _vec3(p["size"]), _vec3(p["offset"])) for p in raw["geometry"]
+        Primitive(
+            p["shape"],
+            _vec3(p["size"]),
+            _vec3(p["offset"]),
+            _vec3(p["color"]) if "color" in p else None,
+            p.get("part", ""),
+        )
+        for p in raw["geometry"]
     )
     grasps = tuple(
         GraspPair(g["site"], g["purpose"], g["posture"], g.get("approach", "x_front"))
@@ -286,6 +356,7 @@ def _entry(kind: str, raw: Mapping[str, Any]) -> PropEntry:
         grasp_sites={k: _vec3(v) for k, v in raw.get("grasp_sites", {}).items()},
         grasps=grasps,
         user_side=raw.get("user_side", "x_front"),
+        setting=raw.get("set", ""),
     )
     _check(entry)
     return entry
@@ -300,8 +371,23 @@ def _check(entry: PropEntry) -> None:
     problems += [f"approach {s!r}" for s in sides if s not in entry.space_sites]
     if entry.prop_class is PropClass.STAGE and entry.grasps:
         problems.append("grasp pairs on a stage prop")
+    problems += _set_problems(entry)
     if problems:
         raise ValueError(f"props.json: {entry.kind}: unknown " + ", ".join(problems))
+
+
+def _set_problems(entry: PropEntry) -> list[str]:
+    problems = [f"part {p.part!r}" for p in entry.geometry if p.part not in PARTS]
+    problems += [
+        f"colour {p.color!r}"
+        for p in entry.geometry
+        if p.color is not None and not all(0.0 <= c <= 1.0 for c in p.color)
+    ]
+    if entry.is_set != (entry.setting in SETTINGS):
+        problems.append(f"set {entry.setting!r} (a stage prop is an interior or an exterior)")
+    if entry.is_set:
+        problems += [f"(missing) space site {s!r}" for s in SET_SITES if s not in entry.space_sites]
+    return problems
 
 
 @lru_cache(maxsize=1)

@@ -1,6 +1,7 @@
-"""The props: each prop's catalogue geometry (a box when the catalogue does not know it), its
-place (position and heading) and its world-space path after a pick-up, written as a Transform
-with Position/OrientationInterpolators.
+"""The props: each prop's catalogue geometry (a box when the catalogue does not know it) in its
+primitives' colours, its place (position and heading) and its world-space path after a pick-up,
+written as a Transform with Position/OrientationInterpolators. Sets (kitchen, garden) are props
+like any other: their floors, walls and fixtures are catalogue boxes.
 """
 
 from __future__ import annotations
@@ -60,6 +61,20 @@ def primitive_parts(primitives: tuple[Primitive, ...]) -> list[Part]:
     return out
 
 
+def looks(
+    prop_def: str, primitives: tuple[Primitive, ...]
+) -> list[tuple[str, tuple[float, float, float] | None]]:
+    """Per primitive, the appearance it is drawn with: its name and colour, one per distinct
+    catalogue colour (`{prop_def}_look{k}`), the prop's default look (colour None) for the others."""
+    colours = list(dict.fromkeys(p.color for p in primitives if p.color is not None))
+    return [
+        (f"{prop_def}_look", None)
+        if p.color is None
+        else (f"{prop_def}_look{colours.index(p.color)}", p.color)
+        for p in primitives
+    ]
+
+
 def turned(p: PropWorld) -> bool:
     """Whether the prop's first place is turned at all (a heading of a tenth of a degree rounds
     its quaternion's w to 1 but not its axis part)."""
@@ -74,8 +89,10 @@ def write_prop(w: Writer, p: PropWorld) -> None:
     if turned(p):
         w.line(f"rotation {rotation_text(p.rotation.first)}")
     w.open("children [")
-    for part in primitive_parts(p.primitives):
-        write_shape(w, part, f"{pd}_look")
+    for part, (look, color) in zip(
+        primitive_parts(p.primitives), looks(pd, p.primitives), strict=True
+    ):
+        write_shape(w, part, look, color)
     w.close("]")
     w.close()
 

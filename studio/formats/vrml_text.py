@@ -85,8 +85,10 @@ class Part:
     rotation: Float
 
 
-def write_shape(w: Writer, part: Part, appearance: str) -> None:
-    """A Transform holding the part's Shape, with the named appearance."""
+def write_shape(
+    w: Writer, part: Part, appearance: str, color: tuple[float, float, float] | None = None
+) -> None:
+    """A Transform holding the part's Shape, with the named appearance (in `color`, if given)."""
     w.open("Transform {")
     w.line(f"translation {num(part.center)}")
     if part.rotation[3] != 0.0:
@@ -94,7 +96,7 @@ def write_shape(w: Writer, part: Part, appearance: str) -> None:
     if part.shape == "ellipsoid":
         w.line(f"scale {num(part.size)}")
     w.open("children Shape {")
-    write_appearance(w, appearance)
+    write_appearance(w, appearance, color)
     if part.shape == "cylinder":
         w.line(f"geometry Cylinder {{ radius {num(part.size[:1])} height {num(part.size[1:])} }}")
     elif part.shape == "box":
@@ -106,13 +108,15 @@ def write_shape(w: Writer, part: Part, appearance: str) -> None:
     w.close()
 
 
-def write_appearance(w: Writer, name: str) -> None:
-    """DEF the appearance on its first use, USE it after."""
+def write_appearance(w: Writer, name: str, color: tuple[float, float, float] | None = None) -> None:
+    """DEF the appearance on its first use (skin, or a prop's colour: `color` where given),
+    USE it after."""
     if name in w.defined:
         w.line(f"appearance USE {name}")
         return
     w.defined.add(name)
-    color = PROP_COLOR if name.startswith("prop_") else SKIN
+    if color is None:
+        color = PROP_COLOR if name.startswith("prop_") else SKIN
     w.line(
         f"appearance DEF {name} Appearance {{ material Material {{ diffuseColor {num(color)} }} }}"
     )

@@ -13,7 +13,7 @@ from lxml import etree
 from studio import __version__
 from studio.engine import quaternion as quat
 from studio.formats.vrml_export import Curve, HumanoidWorld, PropWorld, World, def_name
-from studio.formats.vrml_props import turned
+from studio.formats.vrml_props import looks, turned
 from studio.formats.vrml_writer import (
     PROP_COLOR,
     SKIN,
@@ -38,23 +38,32 @@ class _Doc:
         self.defined: set[str] = set()
         self.routes: list[tuple[str, str, str, str]] = []
 
-    def appearance(self, shape: Element, name: str) -> None:
+    def appearance(
+        self, shape: Element, name: str, color: tuple[float, float, float] | None = None
+    ) -> None:
         if name in self.defined:
             etree.SubElement(shape, "Appearance", USE=name)
             return
         self.defined.add(name)
-        color = PROP_COLOR if name.startswith("prop_") else SKIN
+        if color is None:
+            color = PROP_COLOR if name.startswith("prop_") else SKIN
         look = etree.SubElement(shape, "Appearance", DEF=name)
         etree.SubElement(look, "Material", diffuseColor=num(color))
 
-    def part(self, parent: Element, part: Part, look: str) -> None:
+    def part(
+        self,
+        parent: Element,
+        part: Part,
+        look: str,
+        color: tuple[float, float, float] | None = None,
+    ) -> None:
         t = etree.SubElement(parent, "Transform", translation=num(part.center))
         if part.rotation[3] != 0.0:
             t.set("rotation", num(part.rotation))
         if part.shape == "ellipsoid":
             t.set("scale", num(part.size))
         shape = etree.SubElement(t, "Shape")
-        self.appearance(shape, look)
+        self.appearance(shape, look, color)
         if part.shape == "cylinder":
             etree.SubElement(
                 shape, "Cylinder", radius=num(part.size[:1]), height=num(part.size[1:])
@@ -151,8 +160,10 @@ def _prop(doc: _Doc, scene: Element, p: PropWorld) -> None:
     t = etree.SubElement(scene, "Transform", DEF=pd, translation=num(p.translation.first))
     if turned(p):
         t.set("rotation", rotation_text(p.rotation.first))
-    for part in primitive_parts(p.primitives):
-        doc.part(t, part, f"{pd}_look")
+    for part, (look, color) in zip(
+        primitive_parts(p.primitives), looks(pd, p.primitives), strict=True
+    ):
+        doc.part(t, part, look, color)
 
 
 def _environment(scene: Element, world: World) -> None:

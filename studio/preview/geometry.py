@@ -56,6 +56,8 @@ SHOES = (0.12, 0.1, 0.09)
 SHIRTS = ((0.75, 0.25, 0.2), (0.2, 0.55, 0.35), (0.85, 0.7, 0.25), (0.4, 0.35, 0.7))
 FLOOR = (0.62, 0.6, 0.56)
 PROP_COLOURS = ((0.55, 0.38, 0.22), (0.6, 0.6, 0.62), (0.45, 0.3, 0.2), (0.7, 0.5, 0.3))
+FLOOR_DEPTH_OFFSET = (1.0, 4.0)
+"""glPolygonOffset (factor, units) of the checkered floor: behind anything coplanar with it."""
 
 
 def capsule_mesh(around: int = 12, rings: int = 3) -> Mesh:
@@ -264,9 +266,11 @@ def prop_instances(
     translation: Float,
     color: tuple[float, float, float],
 ) -> dict[MeshKind, list[F32]]:
-    """Instance rows of a prop's catalogue primitives at a world transform, by mesh kind."""
+    """Instance rows of a prop's catalogue primitives at a world transform, by mesh kind; each
+    in its own catalogue colour where it has one, else in `color`."""
     out: dict[MeshKind, list[F32]] = {}
     for prim in primitives:
+        look = color if prim.color is None else prim.color
         size = np.array(prim.size_m)
         centre = translation + quat.rotate(rotation, np.array(prim.offset_m))
         if prim.shape == "box":
@@ -276,7 +280,7 @@ def prop_instances(
         else:
             kind, scale = MeshKind.CYLINDER, (size[0] / 2.0, size[1], size[0] / 2.0, 0.0)
         matrix = quat.to_matrix(rotation)[None]
-        row = instance_rows(matrix, centre[None], np.array([scale]), np.array([(*color, 0.0)]))
+        row = instance_rows(matrix, centre[None], np.array([scale]), np.array([(*look, 0.0)]))
         out.setdefault(kind, []).append(row)
     return out
 
@@ -296,7 +300,9 @@ def floor_mesh(cells: int = 48) -> Mesh:
 
 
 def floor_instance(centre_m: Float, size_m: float = 24.0) -> F32:
-    """The checkered floor (y = 0) around a point, on whole metres so its lighting stays put."""
+    """The checkered floor (y = 0) around a point, on whole metres so its lighting stays put.
+    The renderer draws it pushed back in depth (`FLOOR_DEPTH_OFFSET`), so that whatever lies
+    on it (a set's floor, a house's base) is drawn over it instead of fighting it in stripes."""
     centre = np.array([round(float(centre_m[0])), 0.0, round(float(centre_m[2]))])
     scale = np.array([[size_m, 1.0, size_m, 0.0]])
     return instance_rows(np.identity(3)[None], centre[None], scale, np.array([(*FLOOR, 1.0)]))

@@ -254,7 +254,10 @@ class Renderer:
         self._set_view(camera, scene)
         for kind, data in rows.items():
             if len(data):
+                if kind is geo.MeshKind.FLOOR:  # behind set floors lying on it (no stripes)
+                    ctx.polygon_offset = geo.FLOOR_DEPTH_OFFSET
                 self._vaos[kind].render(instances=len(data))
+                ctx.polygon_offset = (0.0, 0.0)
         self._draw_faces(scene, camera)
         if self.samples:
             ctx.copy_framebuffer(self._resolved, self._msaa)
