@@ -45,8 +45,9 @@ SET_GAP_M = 10.0
 """Sets the story adds after the first stand side by side along +X, this far apart."""
 GENERIC_PLACES = frozenset({"room", "place", "house", "home", "building", "inside"})
 DOORS = frozenset({"door", "doorway", "exit", "entrance", "gate"})
-OFFSTAGE_M = np.array([-3.5, -3.5])
-"""Where someone comes in from when the story names no set, from the middle of the others."""
+WAIT_SIDE_M, WAIT_STEP_M = 1.7, 0.9
+"""Someone waiting to come in stands this far to the side of the doorway, behind the back wall
+(and the next one a step further)."""
 
 
 class Approacher:
@@ -55,6 +56,8 @@ class Approacher:
     def __init__(self, stager: Stager, world: World) -> None:
         self.stager, self.world = stager, world
         self.seats_at: dict[str, int] = {}
+        self.waiting: dict[str, int] = {}
+        """Per set, how many have waited outside it to come in."""
         self.aliases: dict[str, str] = {}
         """A place or door the story names again ("the room" for the kitchen one is in), by
         the id the interpreter gave it, to the set it means."""
@@ -117,19 +120,11 @@ class Approacher:
         if fig.placed:
             return
         target = None
-        if entering and e.path == "into" and e.animation in ("walk", "run"):
-            target = self.set_for(e.goal, agent, e.path) if e.goal else self.world.current_set
-        if target is None and entering and e.path == "into" and e.animation in ("walk", "run"):
-            # "Tom came in" with no place named: from off stage, behind the others.
-            fig.ground = self._offstage(agent)
-            fig.heading_deg = fig.bearing(self._centre(agent))
-            fig.set_id = None
-        elif target is not None:
-            outside = self.world.set_site(target, "x_outside")
-            door = self.world.set_site(target, "x_door")
-            assert outside is not None and door is not None
-            fig.ground = outside
-            fig.heading_deg = Figure(agent, outside, 0.0).bearing(door)
+        comes_in = entering and e.path == "into" and e.animation in ("walk", "run")
+        if comes_in:
+            target = self.set_for(e.goal, agent, e.path) if e.goal else self.room()
+        if target is not None:
+            fig.ground, fig.heading_deg = self._waiting_spot(agent, target)
             fig.set_id = None
         else:
             fig.ground, fig.heading_deg = self.stager.free_spot(self.world.current_set, agent)
@@ -142,6 +137,39 @@ class Approacher:
         x, z = (round(float(v), 6) for v in fig.ground)
         character.position = (x, 0.0, z)
         character.heading_deg = norm_deg(fig.heading_deg)
+
+    def room(self) -> str:
+        """The set the story is in; when it names none and someone comes in or goes out, a
+        room around everyone placed so far ("Lucy came in": there is a room with a door)."""
+        if self.world.current_set is not None:
+            return self.world.current_set
+        points = [f.ground for f in self.world.figures.values() if f.placed]
+        points += [self.world.prop_ground(p) for p in self.world.props]
+        centre = np.mean(points, axis=0) if points else np.zeros(2)
+        ident = next_id("room", set(self.world.props) | set(self.world.characters))
+        x, z = (round(float(v), 6) for v in centre)
+        self.world.props[ident] = Prop(ident, "room", PropClass.STAGE, "room", (x, 0.0, z))
+        self.world.new_props.append(ident)
+        self.world.sets.append(ident)
+        for f in self.world.figures.values():
+            if f.placed:
+                f.set_id = self.world.set_containing(f.ground)
+        self.notes.append(f"someone comes in or goes out: the scene is in {ident} (a room)")
+        return ident
+
+    def _waiting_spot(self, agent: str, set_id: str) -> tuple[Float, float]:
+        """Where someone who will come into a set waits: outside its doorway, or, once others
+        are on stage, behind its back wall to one side, out of the camera's sight."""
+        outside = self.world.set_site(set_id, "x_outside")
+        door = self.world.set_site(set_id, "x_door")
+        assert outside is not None and door is not None
+        k = self.waiting.get(set_id, 0)
+        self.waiting[set_id] = k + 1
+        if not any(f.placed for f in self.world.figures.values()):
+            return outside, Figure(agent, outside, 0.0).bearing(door)
+        heading = self.world.props[set_id].heading_deg
+        spot = outside + rotate(np.array([-WAIT_SIDE_M - WAIT_STEP_M * k, -0.5]), heading)
+        return spot, Figure(agent, spot, 0.0).bearing(outside)
 
     # -- locomotion ------------------------------------------------------------------------
     def locomote(self, chain: Chain, e: Event, agent: str, motion: str) -> bool:
@@ -159,11 +187,10 @@ class Approacher:
         target = None
         if e.goal is not None:
             target = self.set_for(e.goal, agent, e.path)
-        elif e.path in ("into", "out_of"):
-            target = fig.set_id if e.path == "out_of" else self.world.current_set
-        if target is None and e.path in ("into", "out_of") and e.goal is None:
-            self._open_stage(chain, agent, e.path, words, motion)
-            return True
+        elif e.path == "into":
+            target = self.room()
+        elif e.path == "out_of":
+            target = fig.set_id or self.room()
         if target is None:
             return False
         if e.path == "out_of" or (e.path is None and fig.set_id == target):
@@ -171,34 +198,6 @@ class Approacher:
         else:
             self._enter(chain, agent, target, words, motion)
         return True
-
-    def _centre(self, agent: str) -> Float:
-        others = [f.ground for f in self.world.figures.values() if f.placed and f.id != agent]
-        return np.mean(others, axis=0) if others else np.zeros(2)
-
-    def _offstage(self, agent: str) -> np.ndarray:
-        """Where someone comes from (or goes to) when no set is named: behind and to the left
-        of everyone, out of the default camera's picture."""
-        spot: np.ndarray = self._centre(agent) + OFFSTAGE_M
-        return spot
-
-    def _open_stage(self, chain: Chain, agent: str, path: str, words: str, motion: str) -> None:
-        """Coming in or going out with no set: to the one who is there (to talk), or away."""
-        fig = self.world.figures[agent]
-        if path == "out_of":
-            self.stager.walk_to(chain, agent, self._offstage(agent), words, motion=motion)
-            self.notes.append(f"{agent} walks off")
-            return
-        others = [f for f in self.world.figures.values() if f.placed and f.id != agent]
-        if not others:
-            self.stager.walk_ahead(chain, agent, 2 * self.stager.stride(motion), words)
-            return
-        other = others[-1] if fig.partner is None else self.world.figures[fig.partner]
-        spot = self.stager.spot_near(agent, other, CONVERSATION_M, CONVERSATION_SPREAD_DEG)
-        self.stager.walk_to(chain, agent, spot, words, motion=motion)
-        self.stager.face(chain, agent, other.body, other.id, words)
-        fig.partner = other.id
-        self.notes.append(f"{agent} comes in to {other.id}")
 
     def _enter(self, chain: Chain, agent: str, set_id: str, words: str, motion: str) -> None:
         fig = self.world.figures[agent]
