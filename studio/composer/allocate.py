@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from studio.composer.approach import MEET_M, Approacher
+from studio.composer.approach import CONVERSATION_M, MEET_M, Approacher
 from studio.composer.plan import Block, Chain, Item
 from studio.composer.put_on import WALK, Floor, PutOn, stage_put_on
 from studio.composer.semantics import Event, Interpreter, PropRef
@@ -204,6 +204,12 @@ class Allocator:
                 chain, e, agent, e.animation, e.goal
             ):
                 return []
+        if travels and not simultaneous and e.recipient is not None and e.goal is None:
+            # "walked to her": up to a talking distance, facing her.
+            self.approach.meet(
+                chain, e, agent, e.recipient, CONVERSATION_M, 0.3, motion=e.animation
+            )
+            return []
         if e.animation == TURN:
             self._turn(chain, e, agent)
             return []

@@ -392,6 +392,7 @@ class Approacher:
         other: str,
         distance_m: float,
         within_m: float = 0.25,
+        motion: str = "walk",
     ) -> None:
         """Walk up to `other` until `distance_m` apart (to `within_m`), face to face."""
         fig, them = self.world.figures[agent], self.world.figures[other]
@@ -404,7 +405,7 @@ class Approacher:
                 spot = self.stager.spot_near(agent, them, distance_m, 20.0)
             else:
                 spot = them.ground + direction * distance_m
-            self.stager.walk_to(chain, agent, spot, words, min_step_m=within_m)
+            self.stager.walk_to(chain, agent, spot, words, motion=motion, min_step_m=within_m)
         self.stager.face(
             chain, agent, them.ground, other, words, min_deg=2.0 if within_m < 0.1 else 12.0
         )

@@ -282,8 +282,8 @@ class Interpreter:
             nps = nps[1:]
         if goals:
             e.path, e.goal = goals[0][0], self.prop(goals[0][1])
-        elif sense.path is not None and sense.valency == 1:
-            e.path = sense.path  # "came in": into the place the story is in
+        elif sense.path in ("into", "out_of") and not c.objects and not c.persons:
+            e.path = sense.path  # "came in", "left": into or out of the place the story is in
         if nps:
             e.prop = self.prop(nps[0])
         if c.persons:

@@ -111,8 +111,11 @@ def test_after_john_sat_down_he_said_hi() -> None:
 @pytest.mark.parametrize("text", ["Before Mary left, she waved.", "Before she left, Mary waved."])
 def test_before_mary_left_she_waved(text: str) -> None:
     p, c = composed(text)
-    assert clips(p) == [("mary/right_arm", "wave"), ("mary/lower_body", "walk")]
-    assert related(p, clip(p, "wave"), clip(p, "walk")) is R.PRECEDES
+    made = clips(p)
+    # She waves, then leaves the room (made for her to leave) through its door: turns and walks.
+    assert made[0] == ("mary/right_arm", "wave")
+    assert {name for _, name in made[1:]} == {"turn", "walk"}
+    assert related(p, clip(p, "wave"), clip(p, "turn")) is R.PRECEDES
     assert [ch.id for ch in p.characters] == ["mary"]
     assert c.problems == []
 
@@ -137,8 +140,15 @@ def test_a_fronted_line_ending_in_a_comma_ends_its_clause() -> None:
 )
 def test_as_soon_as_and_once_start_the_main_clause_as_the_other_ends(text: str) -> None:
     p, c = composed(text)
-    assert clips(p) == [("mary/lower_body", "walk"), ("john/right_arm", "wave")]
-    assert related(p, clip(p, "wave"), clip(p, "walk")) is R.MET_BY
+    # Mary comes in through the door of a room (turns and walks); John waves as she arrives.
+    made = clips(p)
+    assert ("john/right_arm", "wave") in made
+    assert {name for track, name in made if track.startswith("mary/")} == {"turn", "walk"}
+    arrived = max(
+        (cl for t, cl in p.clips() if t.character_id == "mary"),
+        key=lambda cl: resolve(p).clip_ranges[cl.id].end_s,
+    )
+    assert related(p, clip(p, "wave"), arrived) is R.MET_BY
     assert sorted(ch.id for ch in p.characters) == ["john", "mary"]  # "Once" is nobody
     assert c.problems == []
 
@@ -305,13 +315,11 @@ def test_a_particle_verb_without_its_particle_says_which_it_knows() -> None:
 def test_a_comma_list_of_actions_is_a_sequence() -> None:
     text = "John stood up, waved and left."
     p, c = composed(text)
-    assert clips(p) == [
-        ("john/whole_body", "stand_up"),
-        ("john/right_arm", "wave"),
-        ("john/lower_body", "walk"),
-    ]
-    up, wave, walk = clip(p, "stand_up"), clip(p, "wave"), clip(p, "walk")
-    assert related(p, up, wave) is R.MEETS and related(p, wave, walk) is R.MEETS
+    made = clips(p)
+    assert made[:2] == [("john/whole_body", "stand_up"), ("john/right_arm", "wave")]
+    assert {name for _, name in made[2:]} == {"turn", "walk"}  # out through the room's door
+    up, wave, leave = clip(p, "stand_up"), clip(p, "wave"), clip(p, "turn")
+    assert related(p, up, wave) is R.MEETS and related(p, wave, leave) is R.MEETS
     assert c.problems == []
     nothing_dropped(text, c)
 
