@@ -6,7 +6,9 @@ Priorities (weights from the rules table's `priority` section, docs/director.md)
 - character: `character` + `speaking` while one of its speech clips plays + `acting` while one
   of its body clips plays (walks, waves, sits) + `newest_action` while the latest-started body
   clip still playing is its own + `emotion` × the intensity of its strongest emotion. `speaking`
-  outweighs all the others together, so a speaker is always the strongest character;
+  outweighs all the others together, so a speaker is always the strongest character. In a
+  scene with rooms (interior sets), a character outside all of them is off stage: priority 0,
+  below the scenery (someone gone out of the door, or waiting to come in);
 - dialogue: while active (from its first line's start to its last line's end), the highest of
   its participants' priorities + `dialogue_bonus`, so it stays above them; 0 outside.
 
@@ -28,6 +30,8 @@ from numpy.typing import NDArray
 
 from studio.director.emotion import EMOTIONS, EmotionTimeline, mood, valence
 from studio.director.rules import DirectorRules
+from studio.director.sets import filmed_sets
+from studio.director.tracking import tracks_for
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.kinds import TrackKind
 from studio.model.project import Project
@@ -35,6 +39,7 @@ from studio.model.schedule import Schedule
 
 Float = NDArray[np.float64]
 Index = NDArray[np.intp]
+Bool = NDArray[np.bool_]
 
 SCENERY_ID = "scenery"
 
@@ -208,6 +213,23 @@ def _action_priority(
     return out
 
 
+def _off_stage(project: Project, schedule: Schedule, cast: list[str], times: Float) -> Bool:
+    """(C, N) whether each character stands outside every interior set of a scene that has
+    some (none is off stage in a scene without rooms)."""
+    rooms = filmed_sets(project)
+    out = np.zeros((len(cast), len(times)), np.bool_)
+    if not rooms or not len(times):
+        return out
+    tracks = tracks_for(project, schedule)
+    for row, ident in enumerate(cast):
+        roots = tracks.root(ident, times)
+        inside = np.zeros(len(times), np.bool_)
+        for room in rooms:
+            inside |= room.holds(roots)
+        out[row] = ~inside
+    return out
+
+
 def sample_points(
     project: Project,
     schedule: Schedule,
@@ -232,6 +254,9 @@ def sample_points(
         + w["emotion"] * chars.max(axis=1)
         + _action_priority(actions, cast, times, dict(w))
     )
+    # Someone outside every room of the scene (gone out through the door, waiting to come
+    # in) is behind a wall: below the scenery, so the camera stays with those in the room.
+    char_priority = np.where(_off_stage(project, schedule, cast, times), 0.0, char_priority)
     tau = rules.mood_time_constant_s
     char_mood = np.array([mood(valence(i), times, tau) for i in chars]).reshape(len(cast), n)
     empty = np.zeros((e, n))

@@ -14,6 +14,8 @@ from numpy.typing import NDArray
 from studio.cli import main
 from studio.director.lighting import camera_at
 from studio.director.occlusion import Surroundings, blockers
+from studio.director.sets import filmed_sets
+from studio.director.tracking import tracks_for
 from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import AnimationContent, CameraShotContent, SpeechContent
 from studio.model.kinds import TrackKind
@@ -76,6 +78,12 @@ def _in_picture(eye: Float, look: Float, fov_rad: float, point: Float) -> bool:
     return depth > 0 and abs(v @ right) / depth <= limit and abs(v @ up) / depth <= limit
 
 
+def _on_stage(project: Project, schedule: Schedule, who: str, t: float) -> bool:
+    """Whether `who` stands in the kitchen at `t` (not behind its walls, waiting or gone)."""
+    root = tracks_for(project, schedule).root(who, np.array([t]))
+    return bool(any(room.holds(root)[0] for room in filmed_sets(project)))
+
+
 def _sample_times(schedule: Schedule) -> Float:
     return np.arange(0.0, schedule.duration_s, STEP_S)
 
@@ -115,6 +123,8 @@ def test_a_character_who_starts_to_act_is_filmed_within_half_a_second(
             continue  # someone speaks: the speaker holds the camera
         if any(w != who and abs(a - start) <= 0.5 for w, a, _ in actions):
             continue  # two start together: one of them is filmed
+        if not _on_stage(project, schedule, who, start):
+            continue  # behind the walls: walking round to the door, or gone
         times = np.linspace(*window, 6)
         seen = {_target_at(project, schedule, float(t)) for t in times}
         assert who in seen, f"{who} starts a clip at {start:.2f} s; the camera films {seen}"
@@ -127,7 +137,9 @@ def test_tom_entering_is_on_screen(story: tuple[Project, Schedule, SceneBuilder]
     """The issue's complaint: the camera stayed on Anna while Tom entered and waved."""
     project, schedule, _ = story
     first = min(a for w, a, _ in _spans(project, schedule, AnimationContent) if w == "tom")
-    times = np.arange(first, first + 2.0, 0.1)  # his first two seconds on stage
+    grid = np.arange(first, schedule.duration_s, 0.1)
+    enters = next(float(t) for t in grid if _on_stage(project, schedule, "tom", float(t)))
+    times = np.arange(enters, enters + 2.0, 0.1)  # his first two seconds on stage
     share = np.mean([_target_at(project, schedule, float(t)) == "tom" for t in times])
     assert share >= 0.8
 
