@@ -5,13 +5,19 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 
+from .feelings import cry, laugh, shrug, sigh
 from .gestures import clap, knock, point, scratch_head, wave
 from .head import look_around, nod, shake_head
+from .kneel import kneel_down
 from .locomotion import jump, kick, run, walk
 from .manipulation import drink, give, hammer, pick_up, pull, push, put_down, put_on, throw
 from .postures import bow, lie_down, sit_down, sleep, stand, stand_up
+from .receive import receive
 from .rig import OUT, ROOT
 from .spec import Spec
+from .take import take
+from .together import hug, kiss, look
+from .turning import turn
 from .write import build, check, dump
 
 ALL: list[Callable[[], Spec]] = [
@@ -42,6 +48,17 @@ ALL: list[Callable[[], Spec]] = [
     sleep,
     look_around,
     stand,
+    receive,
+    turn,
+    shrug,
+    laugh,
+    cry,
+    sigh,
+    hug,
+    kiss,
+    look,
+    kneel_down,
+    take,
 ]
 
 
