@@ -8,6 +8,7 @@ characters' space sites and locomotion gets the passes its path needs.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Callable
@@ -25,7 +26,15 @@ from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
 from studio.engine.prop_motion import SET_DOWN
-from studio.engine.props import PropEntry, UnknownPropError, UnknownPurposeError, catalogue
+from studio.engine.props import (
+    PropEntry,
+    UnknownPropError,
+    UnknownPurposeError,
+    catalogue,
+    heading_deg_of,
+    rest_transform,
+)
+from studio.engine.reach import figure_frame, take_placement
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.sites import FAR_DISTANCE_M, NEAR_DISTANCE_M
 from studio.model.content import AnimationContent, SpeechContent
@@ -38,9 +47,12 @@ OVERSHOOT_PASSES = 0.2
 """How far past a goal's front (in passes) a walk to it may end, rather than stop a pass short."""
 FACE_S = 1.5
 """How long a face verb ("smiled") holds the story before the next action."""
+TAKE = "take"
 HAND_ANIMATIONS = frozenset(
-    {"pick_up", "put_down", "put_on", "give", "throw", "drink", "push", "pull"}
+    {"pick_up", TAKE, "put_down", "put_on", "give", "throw", "drink", "push", "pull"}
 )
+TOP_TOLERANCE_M = 0.05
+"""How far a table's top may be from the height `take` reaches for a cup to be put there."""
 RELEASES = frozenset({"put_down", "put_on", "give", "throw"})
 _VOICE_ELEMENTS = (("volume", "level"), ("pitch", "base"), ("rate", "speed"))
 
@@ -225,6 +237,8 @@ class Allocator:
             item = self.stager.item(agent, "sit_down", words)
             chain.add(item)
             return []
+        if e.animation == "pick_up" and not simultaneous and self._on_a_top(e, agent):
+            e = dataclasses.replace(e, animation=TAKE)
         item = self._animation(e, agent)
         self._walked(e, agent, item)
         for staged in self._put_on(e, agent, item):
@@ -233,6 +247,39 @@ class Allocator:
             assert e.recipient is not None
             return [self._receive(e, agent, e.recipient, item)]
         return []
+
+    def _on_a_top(self, e: Event, agent: str) -> bool:
+        """Put a prop the story picks up for the first time on the table the character stands
+        at, where `take`'s hand closes (its handle there, turned to the hand); False if the
+        character stands at no top that place is over (it is then picked up from the floor)."""
+        ref = e.prop
+        if ref is None or ref.id in self.world.props or TAKE not in self.library:
+            return False
+        entry = _entry_or_none(ref.kind)
+        if entry is None or ref.prop_class is not PropClass.SMALL:
+            return False
+        fig = self.world.figures[agent]
+        skeleton = Skeleton.standard(self.character(agent).loa, self.character(agent).scale)
+        ground = np.array([fig.ground[0], 0.0, fig.ground[1]])
+        placed = figure_frame(skeleton, ground, fig.heading_deg).compose(
+            take_placement(self.library, skeleton, entry)
+        )
+        base = np.asarray(placed.translation, np.float64)
+        for prop in self.world.props.values():
+            top_entry = _entry_or_none(prop.kind)
+            top = top_entry.top_surface() if top_entry is not None else None
+            if top is None or prop.prop_class is not PropClass.BIG:
+                continue
+            local = rest_transform(prop).inverse().apply(base)
+            if abs(local[1] - top.height_m) < TOP_TOLERANCE_M and top.covers(local, -0.02):
+                x, y, z = (round(float(v), 6) for v in base)
+                heading = norm_deg(heading_deg_of(placed.rotation))
+                cup = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, y, z), heading)
+                self.world.props[ref.id] = cup
+                self.world.new_props.append(ref.id)
+                self.notes.append(f"{ref.id} stands on {prop.id}, within {agent}'s reach")
+                return True
+        return False
 
     def _turn(self, chain: Chain, e: Event, agent: str) -> None:
         """ "Turned to her": the turn is the facing itself; "turned around": half a turn."""
@@ -315,7 +362,7 @@ class Allocator:
             prop = self.world.held.get(agent)
         if prop is not None and e.animation in RELEASES:
             self.world.held.pop(agent, None)
-        elif prop is not None and e.animation in ("pick_up", "drink"):
+        elif prop is not None and e.animation in ("pick_up", TAKE, "drink"):
             self.world.held[agent] = prop
         content = AnimationContent(
             e.animation, prop=prop if e.animation in HAND_ANIMATIONS else None

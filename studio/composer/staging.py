@@ -25,6 +25,7 @@ from studio.composer.world import (
     STANDING,
     Figure,
     World,
+    entry_or_none,
     forward_of,
     heading_of,
     norm_deg,
@@ -35,7 +36,7 @@ from studio.engine.library import MotionLibrary
 from studio.engine.motion import Motion
 from studio.engine.registration import channel_for, registration_row
 from studio.model.content import AnimationContent
-from studio.model.kinds import TrackKind
+from studio.model.kinds import PropClass, TrackKind
 from studio.model.project import track_id
 
 TURN = "turn"
@@ -238,16 +239,36 @@ class Stager:
     ) -> np.ndarray:
         """Where `agent` stands to meet `other`: `distance_m` from it, `spread_deg` to one side
         of the way it faces (the side nearer `agent`), so both can see each other and the
-        camera in front of them sees both."""
+        camera in front of them sees both — or, if a table or a chair is there or in the way,
+        further round, where it is clear."""
         fig = self.figure(agent)
-        best = None
-        for side in (spread_deg, -spread_deg):
-            spot = other.ground + forward_of(other.heading_deg + side) * distance_m
-            cost = float(np.linalg.norm(spot - fig.ground)) if fig.placed else abs(side)
-            if best is None or cost < best[0]:
-                best = (cost, spot)
-        assert best is not None
-        return best[1]
+        candidates = []
+        for k, turn in enumerate((0.0, 35.0, 70.0, 110.0, 145.0)):
+            for side in (spread_deg + turn, -spread_deg - turn):
+                spot = other.ground + forward_of(other.heading_deg + side) * distance_m
+                near = float(np.linalg.norm(spot - fig.ground)) if fig.placed else abs(side)
+                candidates.append((k, near, spot))
+        candidates.sort(key=lambda c: (c[0], c[1]))
+        start = fig.ground if fig.placed else None
+        for _, _, spot in candidates:
+            if self.clear(spot, start, but=other.seat):
+                return spot
+        return candidates[0][2]
+
+    def clear(self, spot: np.ndarray, start: np.ndarray | None, but: str | None = None) -> bool:
+        """Whether one can stand at `spot` (and walk there straight from `start`) without
+        standing in or walking through a big prop (a table, a chair) or another person."""
+        obstacles = [
+            (self.world.prop_ground(p.id), _radius_m(p.kind) + BODY_M)
+            for p in self.world.props.values()
+            if p.prop_class is PropClass.BIG and p.id != but
+        ]
+        for ground, radius in obstacles:
+            if float(np.linalg.norm(spot - ground)) < radius:
+                return False
+            if start is not None and _segment_gap(start, spot, ground) < radius - 0.1:
+                return False
+        return True
 
     def free_spot(self, set_id: str | None, agent: str) -> tuple[np.ndarray, float]:
         """A place to stand, clear of everyone and everything: in the set (around its middle,
@@ -266,6 +287,27 @@ class Stager:
         xs = [t[0] for t in taken]
         x = max(xs) + 1.2 if xs else 0.0
         return np.array([round(x, 6), 0.0]), 0.0
+
+
+BODY_M = 0.3
+"""Room a standing figure needs around it."""
+
+
+def _radius_m(kind: str) -> float:
+    """The radius of a circle round a prop's footprint."""
+    entry = entry_or_none(kind)
+    if entry is None:
+        return 0.3
+    low, high = entry.bounds_m()
+    return float(np.hypot(max(abs(low[0]), abs(high[0])), max(abs(low[2]), abs(high[2]))))
+
+
+def _segment_gap(a: np.ndarray, b: np.ndarray, point: np.ndarray) -> float:
+    """The distance from `point` to the segment a-b (floor coordinates)."""
+    ab = b - a
+    length = float(ab @ ab)
+    u = 0.0 if length < 1e-12 else min(1.0, max(0.0, float((point - a) @ ab) / length))
+    return float(np.linalg.norm(a + u * ab - point))
 
 
 _SPOTS = ((0.0, 0.6), (-1.4, 0.6), (1.4, 0.6), (-0.7, -0.6), (0.7, -0.6), (-2.6, 1.0), (2.6, 1.0))
