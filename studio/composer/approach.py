@@ -55,7 +55,8 @@ class Approacher:
 
     def __init__(self, stager: Stager, world: World) -> None:
         self.stager, self.world = stager, world
-        self.seats_at: dict[str, int] = {}
+        self.sides_taken: dict[str, set[float]] = {}
+        """Per table, the sides (degrees round from its front) that have a chair."""
         self.waiting: dict[str, int] = {}
         """Per set, how many have waited outside it to come in."""
         self.aliases: dict[str, str] = {}
@@ -366,14 +367,28 @@ class Approacher:
             self.world.props[ref.id] = table
             self.world.new_props.append(ref.id)
         table = self.world.props[ref.id]
-        k = self.seats_at.get(ref.id, 0)
-        self.seats_at[ref.id] = k + 1
-        side_deg = (0.0, 180.0, 90.0, -90.0)[k % 4]
+        taken = self.sides_taken.setdefault(ref.id, set())
+        free = [side for side in (0.0, 180.0, 90.0, -90.0) if side not in taken]
+        if not free:
+            free, taken = [0.0, 180.0, 90.0, -90.0], set()
+            self.sides_taken[ref.id] = taken
         _, high = catalogue().resolve(ref.kind).entry.bounds_m()
-        half = float(high[2]) if side_deg in (0.0, 180.0) else float(high[0])
-        out = forward_of(table.heading_deg + side_deg)
-        # The seat stands out from the edge so that the sitter's feet stay clear of the table.
-        centre = self.world.prop_ground(ref.id) + out * (half + back_m + 0.08)
+        fig = self.world.figures[agent]
+
+        def seat_centre(side_deg: float) -> np.ndarray:
+            half = float(high[2]) if side_deg in (0.0, 180.0) else float(high[0])
+            out = forward_of(table.heading_deg + side_deg)
+            # The seat stands out from the edge so that the sitter's feet stay clear of it.
+            spot: np.ndarray = self.world.prop_ground(ref.id) + out * (half + back_m + 0.08)
+            return spot
+
+        # The long sides first (two sitters face each other), the nearer of those first.
+        side_deg = min(
+            free,
+            key=lambda d: (d in (90.0, -90.0), float(np.linalg.norm(seat_centre(d) - fig.ground))),
+        )
+        taken.add(side_deg)
+        centre = seat_centre(side_deg)
         ident = next_id("chair", set(self.world.props) | set(self.world.characters))
         x, z = (round(float(v), 6) for v in centre)
         chair_heading = norm_deg(table.heading_deg + side_deg + 180.0)

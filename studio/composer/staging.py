@@ -193,8 +193,44 @@ class Stager:
         if gap < min_step_m:
             return 0.0
         self.rise(chain, agent, words)
+        walked = 0.0
+        waypoint = self.detour(fig.ground, target)
+        if waypoint is not None:
+            # Round the table (or chair) in the way, by a point beside it.
+            self.turn_to(chain, agent, fig.bearing(waypoint), words, min_deg=WALK_TURN_DEG)
+            walked = self.walk_ahead(chain, agent, fig.distance(waypoint), words, motion=motion)
+            gap = fig.distance(target) - stop_m
+            if gap < min_step_m:
+                return walked
         self.turn_to(chain, agent, fig.bearing(target), words, min_deg=WALK_TURN_DEG)
-        return self.walk_ahead(chain, agent, gap, words, motion=motion, min_step_m=min_step_m)
+        return walked + self.walk_ahead(
+            chain, agent, gap, words, motion=motion, min_step_m=min_step_m
+        )
+
+    def detour(self, start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
+        """A point to walk by so that the way from `start` to `end` passes no big prop's
+        footprint (grown by half a body), or None if the straight way is clear (or no single
+        point beside the prop clears it)."""
+        for prop in self.world.props.values():
+            if prop.prop_class is not PropClass.BIG:
+                continue
+            entry = entry_or_none(prop.kind)
+            if entry is None:
+                continue
+            low, high = entry.bounds_m()
+            origin = self.world.prop_ground(prop.id)
+            local = [rotate(q - origin, -prop.heading_deg) for q in (start, end)]
+            if not _crosses(local[0], local[1], low, high, BODY_M / 2):
+                continue
+            # Beside the prop, on the side of the way its middle is not on.
+            along = end - start
+            side = np.array([along[1], -along[0]]) / max(float(np.linalg.norm(along)), 1e-9)
+            if float((origin - start) @ side) > 0:
+                side = -side
+            spot: np.ndarray = origin + side * (_radius_m(prop.kind) + BODY_M + 0.15)
+            if self.clear(spot, None) and self.clear(end, spot):
+                return spot
+        return None
 
     def walk_ahead(
         self,
@@ -300,6 +336,23 @@ def _radius_m(kind: str) -> float:
         return 0.3
     low, high = entry.bounds_m()
     return float(np.hypot(max(abs(low[0]), abs(high[0])), max(abs(low[2]), abs(high[2]))))
+
+
+def _crosses(a: np.ndarray, b: np.ndarray, low: np.ndarray, high: np.ndarray, grow: float) -> bool:
+    """Whether the way a-b (in a prop's frame, x and z) passes over its footprint grown by
+    `grow`, leaving out its last 15 cm (the spot one walks to may touch the footprint's edge)."""
+    length = float(np.linalg.norm(b - a))
+    if length < 1e-6:
+        return False
+    u = np.linspace(0.0, max(0.0, 1.0 - 0.15 / length), 60)[:, None]
+    points = a + u * (b - a)
+    inside = (
+        (points[:, 0] > low[0] - grow)
+        & (points[:, 0] < high[0] + grow)
+        & (points[:, 1] > low[2] - grow)
+        & (points[:, 1] < high[2] + grow)
+    )
+    return bool(inside.any())
 
 
 def _segment_gap(a: np.ndarray, b: np.ndarray, point: np.ndarray) -> float:
