@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-MODULES = ["engine", "speech", "director", "composer", "exports", "preview", "timeline"]
+MODULES = ["engine", "speech", "director", "composer", "story", "exports", "preview", "timeline"]
 
 
 @pytest.mark.parametrize("name", MODULES)
@@ -19,7 +19,7 @@ def test_every_benchmark_module_imports(name: str) -> None:
     assert callable(module.main)
 
 
-@pytest.mark.parametrize("name", ["composer", "engine"])
+@pytest.mark.parametrize("name", ["composer", "engine", "story"])
 def test_quick_benchmarks_print_their_figures(name: str) -> None:
     run = subprocess.run(
         [sys.executable, "-m", f"benchmarks.{name}"], capture_output=True, text=True, timeout=300

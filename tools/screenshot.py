@@ -4,10 +4,10 @@ Run under a virtual screen:
 
     xvfb-run -a .venv/bin/python tools/screenshot.py OUT.png [FILE.eml] [--time SECONDS]
 
-Without FILE it composes the README's sentences with the real `studio compose` command and
-directs them (`studio direct`: camera, lights and music), in a temporary folder, as a user
-would. The window opens on the project with the playhead at `--time` (default 1.6 s, John
-waving as he walks) and the wave clip selected. The studio's stored layout and recent files are
+Without FILE it composes the README's story (Anna and Tom in the kitchen) with the real `studio
+compose` command and directs it (`studio direct`: camera, lights and music), in a temporary
+folder, as a user would. The window opens on the project with the playhead at `--time`
+(default 20 s: Tom waves at Anna, who sits on her chair) and the wave clip selected. The studio's stored layout and recent files are
 kept out of it (settings and the recovery folder point into the temporary folder).
 """
 
@@ -20,7 +20,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-SENTENCE = 'John waved while he walked to the door. Mary said "Hello John!" happily.'
+SENTENCE = (
+    "Anna walked into the kitchen and sat down on the chair. Tom came in. He waved at her and"
+    ' smiled. "Good morning, Anna!" he said cheerfully. She looked at him angrily and said'
+    ' "You ate my cake!" Tom was afraid. He ran to the door and left the room. Anna laughed.'
+)
 WINDOW_SIZE = (1440, 1080)
 
 os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
@@ -75,7 +79,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path)
     parser.add_argument("file", type=Path, nargs="?")
-    parser.add_argument("--time", type=float, default=1.6)
+    parser.add_argument("--time", type=float, default=20.0)
     args = parser.parse_args(argv)
     out = args.out.resolve()
     with tempfile.TemporaryDirectory(prefix="studio-shot-") as tmp:

@@ -79,6 +79,7 @@ class Allocator:
         self.world = World.of(project.characters, project.props)
         self.stager = Stager(self.world, library, project.registration, notes, interp.problems)
         self.approach = Approacher(self.stager, self.world)
+        self._handover_plan: Handover | None = None
 
     @property
     def stage(self) -> World:
@@ -303,8 +304,11 @@ class Allocator:
             fig.heading_deg = norm_deg(fig.heading_deg - content.turn_deg)
 
     def _handover(self) -> Handover:
-        skeleton = Skeleton.standard(2)
-        return plan_handover(skeleton, skeleton, self.library)
+        """How far apart and when a give and a receive play (worked out once per story)."""
+        if self._handover_plan is None:
+            skeleton = Skeleton.standard(2)
+            self._handover_plan = plan_handover(skeleton, skeleton, self.library)
+        return self._handover_plan
 
     def _receive(self, e: Event, giver: str, taker: str, give: Item) -> Chain:
         """The receiver turns to the giver and takes the prop where and when it is let go."""
