@@ -141,6 +141,9 @@ class Interpreter:
     # -- props ---------------------------------------------------------------------------------
     def prop(self, np: NounPhrase) -> PropRef | None:
         head = np.head
+        words = np.words.lower().split()
+        if len(words) >= 2 and " ".join(words[-2:]) in self.lex.places:
+            head = " ".join(words[-2:])  # "the living room": a place named by two words
         if self.lex.listed("nonprops", head) or head in self.lex.names:
             return None
         for p in self.props:
