@@ -15,6 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks.composer import _best
 from studio.cli.compose_cmd import _speak, synthesised_length
 from studio.composer.compose import compose
 from studio.model.project import Project
@@ -53,15 +54,6 @@ SENTENCES = [
 ]
 STORY = " ".join(SENTENCES)
 GOAL_S = 1.0
-
-
-def _best(fn: object, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()  # type: ignore[operator]
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def whole(folder: Path) -> Project:

@@ -23,11 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.engine.hand_postures import posture
 from studio.engine.humanoid import Skeleton
 from studio.engine.motion import Motion
-from studio.engine.prop_motion import GRASP_EVENTS
-from studio.engine.sites import site_position
+from studio.engine.prop_motion import GRASP_EVENTS, grip_point
 
 Float = NDArray[np.float64]
 
@@ -53,23 +51,6 @@ class Handover:
     mismatch_m: float
     release_m: Float
     attach_m: Float
-
-
-def grip_point(motion: Motion, skeleton: Skeleton, time_s: float, hand: str = "right") -> Float:
-    """Where `motion`, played alone on `skeleton`, has `hand`'s grip site at `time_s`: (3,) m in
-    the figure's frame from the ground point it starts on."""
-    rotations, translation = motion.sample(np.array([time_s]))
-    local = skeleton.rest_rotations((1,))
-    for m, joint in enumerate(motion.joints):
-        if skeleton.has(joint):
-            local[:, skeleton.index(joint)] = rotations[:, m]
-    root = None
-    if translation is not None:
-        root = translation - motion.sample(np.zeros(1))[1]
-    site = posture("grip").site_for(hand)
-    assert site is not None  # the grip posture holds at metacarpal_pha2
-    point: Float = site_position(skeleton, skeleton.global_transforms(local, root), site)[0]
-    return point
 
 
 def event_time_s(motion: Motion, action: str) -> float:

@@ -110,8 +110,13 @@ def release_point(motion: Motion, skeleton: Skeleton, hand: str = "right") -> Fl
     event = GRASP_EVENTS.get(motion.name)
     if event is None or event[0] != "release":
         raise ValueError(f"{motion.name!r} lets nothing go")
-    t = np.array([event[1] * motion.duration_s])
-    rotations, translation = motion.sample(t)
+    return grip_point(motion, skeleton, event[1] * motion.duration_s, hand)
+
+
+def grip_point(motion: Motion, skeleton: Skeleton, time_s: float, hand: str = "right") -> Float:
+    """Where `motion`, played alone on `skeleton`, has `hand`'s grip site at `time_s`: (3,) m in
+    the figure's frame from the ground point it starts on."""
+    rotations, translation = motion.sample(np.array([time_s]))
     local = skeleton.rest_rotations((1,))
     for m, joint in enumerate(motion.joints):
         if skeleton.has(joint):
@@ -120,7 +125,7 @@ def release_point(motion: Motion, skeleton: Skeleton, hand: str = "right") -> Fl
     if translation is not None:
         root = translation - motion.sample(np.zeros(1))[1]
     site = posture("grip").site_for(hand)
-    assert site is not None
+    assert site is not None  # the grip posture holds at metacarpal_pha2
     point: Float = site_position(skeleton, skeleton.global_transforms(local, root), site)[0]
     return point
 
