@@ -20,6 +20,7 @@ LAYERS = [
     "speech|face|gesture",
     "director",
     "formats",
+    "pipeline",
     "composer",
     # ---- the line ----
     "preview",

@@ -1,1 +1,2 @@
-"""File formats, one module per format: EML projects now; VRML97, X3D, BVH, BML, MOHO later."""
+"""File formats: EML projects (`eml/`), the readers of worlds and motion (`read/`), the world
+the exports sample once (`world/`) and the writers of each export (`write/`)."""

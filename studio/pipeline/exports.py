@@ -1,5 +1,6 @@
-"""Exporting a saved project: the VRML97 world, X3D, BML and a MOHO lip-sync switch file, all
-from one load, written all or nothing, with the warnings a user should read.
+"""Exporting a saved project into the formats of `EXPORTERS` (VRML97 world, X3D, BML, a MOHO
+lip-sync switch file), all from one load, written all or nothing, with the warnings a user
+should read.
 
 `studio export` prints what this returns; the studio window runs it off the GUI thread and
 shows it. Nothing is written when the caller cancels before the end.
@@ -7,34 +8,65 @@ shows it. Nothing is written when the caller cancels before the end.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from studio.core.atomic import atomic_write_bytes
 from studio.core.errors import UsageError
 from studio.engine.registration import find_conflicts
 from studio.formats import eml
-from studio.formats.spoken import evaluator_for, load_spoken
+from studio.formats.eml.reader import LoadResult
+from studio.formats.write.bml import BML_TARGETS
+from studio.model.schedule import Schedule
+from studio.pipeline.spoken import evaluator_for, load_spoken
+from studio.speech.project_speech import ProjectSpeech
 
-BML_TARGETS = ("generic", "smartbody", "greta")
+if TYPE_CHECKING:
+    from studio.formats.world.records import World
+
+__all__ = [
+    "BML_TARGETS",
+    "EXPORTERS",
+    "ExportCancelled",
+    "ExportReport",
+    "ExportRequest",
+    "ExportSources",
+    "Exporter",
+    "export_project",
+    "exporter",
+]
 
 
 @dataclass(frozen=True)
 class ExportRequest:
-    """Where each format goes (None: not wanted); at least one must be wanted."""
+    """Where each format goes (None: not wanted); at least one must be wanted. There is one
+    path field per row of `EXPORTERS`, named as the row."""
 
     vrml: Path | None = None
     x3d: Path | None = None
     bml: Path | None = None
-    bml_target: str = "generic"
+    bml_target: str = BML_TARGETS[0]
     dat: Path | None = None
     character: str | None = None
     """Whose speech the .dat switch file holds (None: the first character)."""
     fps: float = 30.0
 
+    def path(self, name: str) -> Path | None:
+        """Where the format `name` (a row of EXPORTERS) goes, None where it is not wanted."""
+        value = getattr(self, exporter(name).name)
+        return value if isinstance(value, Path) else None
+
+    def with_paths(self, paths: Mapping[str, Path | None]) -> ExportRequest:
+        """This request with the paths of the formats named in `paths` replaced."""
+        changes: dict[str, Any] = {exporter(n).name: p for n, p in paths.items()}
+        return dataclasses.replace(self, **changes)
+
     def targets(self) -> list[Path]:
-        return [p for p in (self.vrml, self.x3d, self.bml, self.dat) if p is not None]
+        """The files wanted, in the order of EXPORTERS."""
+        return [p for e in EXPORTERS if (p := self.path(e.name)) is not None]
 
 
 @dataclass
@@ -47,6 +79,100 @@ class ExportReport:
 
 class ExportCancelled(Exception):
     """The caller cancelled the export; nothing was written."""
+
+
+@dataclass
+class ExportSources:
+    """What every writer writes from, loaded once: the project, its speech and schedule, and
+    the sampled world, built by the first writer that asks for it."""
+
+    source: Path
+    request: ExportRequest
+    result: LoadResult
+    speech: ProjectSpeech
+    schedule: Schedule
+    warn: Callable[[str], None]
+    _world: World | None = None
+
+    def world(self, out: Path) -> World:
+        """The world sampled at the request's frame rate; its sound urls are relative to `out`
+        (the first world file asked for: the VRML97 one when both are wanted)."""
+        if self._world is None:
+            from studio.formats.world import build_world
+
+            ev = evaluator_for(self.result, self.schedule)
+            self._world = build_world(ev, self.source, out, self.request.fps)
+            for message in self._world.warnings:
+                self.warn(message)
+        return self._world
+
+
+def _vrml(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.write.vrml97 import vrml_bytes
+
+    return vrml_bytes(sources.world(out))
+
+
+def _x3d(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.write.x3d import x3d_bytes
+
+    return x3d_bytes(sources.world(out))
+
+
+def _bml(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.write.bml import bml_document
+
+    doc = bml_document(sources.result.project, sources.schedule, sources.request.bml_target)
+    for message in doc.warnings:
+        sources.warn(message)
+    return doc.data
+
+
+def _dat(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.write.moho import moho_switch_bytes
+
+    s = sources
+    return moho_switch_bytes(s.result.project, s.speech, s.schedule, s.request.character)
+
+
+@dataclass(frozen=True)
+class Exporter:
+    """One export format: `studio export --NAME OUT`, a box of File ▸ Export, a line of
+    docs/exports.md."""
+
+    name: str
+    """The ExportRequest field, the CLI flag (`--vrml`) and the dialog's key."""
+    suffix: str
+    label: str
+    tip: str
+    write: Callable[[ExportSources, Path], bytes]
+
+    @property
+    def title(self) -> str:
+        """How menus and help name it: `VRML97 world (.wrl)`."""
+        return f"{self.label} ({self.suffix})"
+
+
+EXPORTERS: tuple[Exporter, ...] = (
+    Exporter("vrml", ".wrl", "VRML97 world", "The animated world, for any VRML97 viewer", _vrml),
+    Exporter("x3d", ".x3d", "X3D world", "The same world as X3D XML (H-Anim 2.0 names)", _x3d),
+    Exporter("bml", ".bml", "BML", "The behaviours as BML 1.0, for another realiser", _bml),
+    Exporter(
+        "dat", ".dat", "MOHO lip-sync", "One speaker's mouth shapes per frame (Papagayo)", _dat
+    ),
+    # A new format is one more row here and its path field on ExportRequest (--html is next).
+)
+"""Every export format, in the order the files are written, listed and offered."""
+
+
+def exporter(name: str) -> Exporter:
+    """The row of EXPORTERS named `name` (ValueError for an unknown one)."""
+    for e in EXPORTERS:
+        if e.name == name:
+            return e
+    raise ValueError(
+        f"unknown export format '{name}' (one of {', '.join(e.name for e in EXPORTERS)})"
+    )
 
 
 def _check_folder(path: Path) -> None:
@@ -63,13 +189,7 @@ def _write(path: Path, data: bytes) -> None:
         raise UsageError(f"cannot write {path}: {e.strerror or e}") from None
 
 
-def export_project(
-    source: Path | str,
-    request: ExportRequest,
-    cancelled: Callable[[], bool] = lambda: False,
-) -> ExportReport:
-    """Export the project in `source` as `request` asks (raises InputError/UsageError on bad
-    input, ExportCancelled when `cancelled()` turns true before anything is written)."""
+def _check_request(request: ExportRequest) -> None:
     if request.fps <= 0:
         raise UsageError(f"the frame rate must be positive, not {request.fps}")
     if not request.targets():
@@ -80,6 +200,16 @@ def export_project(
         )
     for target in request.targets():
         _check_folder(target)  # before the work, and so before any file is written
+
+
+def export_project(
+    source: Path | str,
+    request: ExportRequest,
+    cancelled: Callable[[], bool] = lambda: False,
+) -> ExportReport:
+    """Export the project in `source` as `request` asks (raises InputError/UsageError on bad
+    input, ExportCancelled when `cancelled()` turns true before anything is written)."""
+    _check_request(request)
     name = str(source)
     report = ExportReport()
 
@@ -104,37 +234,13 @@ def export_project(
             " clip, wins)"
         )
     check()
+    sources = ExportSources(Path(source), request, result, speech, schedule, warn)
     outputs: list[tuple[Path, bytes]] = []
-    if request.vrml is not None or request.x3d is not None:
-        from studio.formats.vrml_export import build_world
-        from studio.formats.vrml_writer import write_vrml
-
-        where = request.vrml or request.x3d
-        assert where is not None
-        world = build_world(evaluator_for(result, schedule), Path(source), where, request.fps)
-        for message in world.warnings:
-            warn(message)
-        check()
-        if request.vrml is not None:
-            outputs.append((request.vrml, write_vrml(world)))
-        if request.x3d is not None:
-            from studio.formats.x3d_export import write_x3d
-
+    for e in EXPORTERS:
+        out = request.path(e.name)
+        if out is not None:
+            outputs.append((out, e.write(sources, out)))
             check()
-            outputs.append((request.x3d, write_x3d(world)))
-    if request.bml is not None:
-        from studio.formats.bml_export import bml_document
-
-        doc = bml_document(result.project, schedule, target=request.bml_target)
-        for message in doc.warnings:
-            warn(message)
-        outputs.append((request.bml, doc.data))
-    if request.dat is not None:
-        from studio.formats.moho_export import moho_switch
-
-        data = moho_switch(result.project, speech, schedule, request.character)
-        outputs.append((request.dat, data))
-    check()
     for path, data in outputs:
         _write(path, data)
         report.written.append((path, len(data)))

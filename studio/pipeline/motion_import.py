@@ -1,5 +1,5 @@
-"""Importing motion nobody here wrote into the motion library: H-Anim VRML97 (`.wrl`,
-`.wrl.gz`), X3D (`.x3d`) and BVH (`.bvh`, retargeted onto the H-Anim skeleton).
+"""Importing motion nobody here wrote into the motion library through the table `IMPORTERS`:
+H-Anim VRML97, X3D and BVH (retargeted onto the H-Anim skeleton).
 
 Each imported animation becomes a `Motion`. Its registration row is derived from the keys: a
 joint whose rotation moves by more than `MOVING_DEG` registers 2 (it defines the motion), a
@@ -10,6 +10,7 @@ warning, as are tracks of other channels.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,8 +22,8 @@ from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.motion import KeyInterpolation, LoopMode, Motion, RotationCurve, TranslationCurve
 from studio.engine.retarget import retarget
-from studio.formats import bvh, vrml97
-from studio.formats.vrml_motion import (
+from studio.formats.read import bvh, vrml97
+from studio.formats.read.humanoid_motion import (
     JointInfo,
     VrmlAnimation,
     extract_humanoid_motion,
@@ -131,34 +132,75 @@ def _from_bvh(path: Path, result: ImportResult) -> None:
     )
 
 
+def _from_x3d(path: Path, prefix: str, result: ImportResult) -> None:
+    from studio.formats.read import x3d
+
+    scene = x3d.read(path)
+    result.warnings.extend(scene.warnings)
+    _from_animations(scene.animations, {j.name: j for j in scene.joints}, prefix, result)
+
+
+def _from_vrml97(path: Path, prefix: str, result: ImportResult) -> None:
+    scene = vrml97.read(path)
+    result.warnings.extend(scene.warnings)
+    joints = {j.name: j for j in humanoid_joints(scene)}
+    _from_animations(extract_humanoid_motion(scene), joints, prefix, result)
+
+
+def _from_animations(
+    animations: list[VrmlAnimation], joints: dict[str, JointInfo], prefix: str, result: ImportResult
+) -> None:
+    for anim in animations:
+        result.warnings.extend(anim.warnings)
+        m = _from_vrml(anim, joints, prefix, result.warnings)
+        if m is not None:
+            result.motions.append(m)
+
+
+@dataclass(frozen=True)
+class Importer:
+    """One motion format: the file names it reads, what it is called, and its reader (which
+    adds the file's motions and warnings to the result; InputError for a file it cannot use)."""
+
+    suffixes: tuple[str, ...]
+    label: str
+    read: Callable[[Path, str, ImportResult], None]
+
+    @property
+    def title(self) -> str:
+        """How help and dialogs name it: `H-Anim VRML97 (.wrl, .wrl.gz, .wrz)`."""
+        return f"{self.label} ({', '.join(self.suffixes)})"
+
+
+IMPORTERS: tuple[Importer, ...] = (
+    Importer((".wrl", ".wrl.gz", ".wrz"), "H-Anim VRML97", _from_vrml97),
+    Importer((".x3d",), "X3D", _from_x3d),
+    Importer((".bvh",), "BVH", lambda path, _prefix, result: _from_bvh(path, result)),
+)
+"""Every motion format `studio import` and File ▸ Import read."""
+
+MOTION_SUFFIXES = tuple(s for i in IMPORTERS for s in i.suffixes)
+
+
+def importers_text() -> str:
+    """`H-Anim VRML97 (.wrl, .wrl.gz, .wrz), X3D (.x3d) or BVH (.bvh)`, for help and errors."""
+    titles = [i.title for i in IMPORTERS]
+    return ", ".join(titles[:-1]) + " or " + titles[-1]
+
+
+def importer_for(path: Path | str) -> Importer | None:
+    """The importer of a file, by its name's ending (any case); None when none reads it."""
+    lower = Path(path).name.lower()
+    return next((i for i in IMPORTERS if lower.endswith(i.suffixes)), None)
+
+
 def import_motion_file(path: Path | str) -> ImportResult:
     """Every animation in the file, as library motions; InputError for a file it cannot use."""
     p = Path(path)
+    importer = importer_for(p)
+    if importer is None:
+        raise UsageError(f"{p}: not a motion file the studio reads ({importers_text()})")
     result = ImportResult()
-    lower = p.name.lower()
-    prefix = re.sub(r"[_\-]?h-?anim\b", "", lower.split(".")[0]) or "motion"
-    if lower.endswith(".bvh"):
-        _from_bvh(p, result)
-    elif lower.endswith(".x3d"):
-        from studio.formats import x3d_motion
-
-        x3d = x3d_motion.read(p)
-        result.warnings.extend(x3d.warnings)
-        joints = {j.name: j for j in x3d.joints}
-        for anim in x3d.animations:
-            result.warnings.extend(anim.warnings)
-            m = _from_vrml(anim, joints, prefix, result.warnings)
-            if m is not None:
-                result.motions.append(m)
-    elif lower.endswith((".wrl", ".wrl.gz", ".wrz")):
-        scene = vrml97.read(p)
-        result.warnings.extend(scene.warnings)
-        joints = {j.name: j for j in humanoid_joints(scene)}
-        for anim in extract_humanoid_motion(scene):
-            result.warnings.extend(anim.warnings)
-            m = _from_vrml(anim, joints, prefix, result.warnings)
-            if m is not None:
-                result.motions.append(m)
-    else:
-        raise UsageError(f"{p}: not a motion file the studio reads (.wrl, .wrl.gz, .x3d, .bvh)")
+    prefix = re.sub(r"[_\-]?h-?anim\b", "", p.name.lower().split(".")[0]) or "motion"
+    importer.read(p, prefix, result)
     return result

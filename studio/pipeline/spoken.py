@@ -8,7 +8,7 @@ from pathlib import Path
 
 from studio.engine.evaluate import Evaluator
 from studio.formats import eml
-from studio.formats.eml_read import LoadResult
+from studio.formats.eml.reader import LoadResult
 from studio.gesture.player import GesturePlayer
 from studio.model.schedule import Schedule, resolve
 from studio.speech.project_speech import ProjectSpeech, speak_project, timings_of

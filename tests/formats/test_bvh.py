@@ -10,7 +10,7 @@ import pytest
 
 from studio.core.errors import InputError, Severity
 from studio.engine import quaternion as quat
-from studio.formats import bvh
+from studio.formats.read import bvh
 
 REFERENCE = Path("/work/shared/reference/bvh")
 CMU = REFERENCE / "cmu_12_01_walk.bvh"

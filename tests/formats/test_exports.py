@@ -9,7 +9,7 @@ import pytest
 
 from studio.cli import main
 from studio.core.errors import UsageError
-from studio.formats.exports import ExportCancelled, ExportRequest, export_project
+from studio.pipeline.exports import ExportCancelled, ExportRequest, export_project
 from tests.formats.test_vrml_export import EXAMPLES
 
 HELLO = EXAMPLES / "hello_world.eml"

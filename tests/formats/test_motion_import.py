@@ -11,7 +11,7 @@ import pytest
 
 from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
-from studio.formats.motion_import import import_motion_file
+from studio.pipeline.motion_import import import_motion_file
 from tests.conftest import REFERENCE
 
 ANIMATIONS = REFERENCE / "animations"
@@ -34,8 +34,8 @@ def test_nancy_imports_four_motions_with_the_files_cycle_intervals() -> None:
 
 
 def test_a_sampled_rotation_equals_the_files_key() -> None:
-    from studio.formats import vrml97
-    from studio.formats.vrml_motion import extract_humanoid_motion
+    from studio.formats.read import vrml97
+    from studio.formats.read.humanoid_motion import extract_humanoid_motion
 
     scene = vrml97.read(ANIMATIONS / "nancy_h-anim.wrl")
     track = next(t for t in extract_humanoid_motion(scene)[1].tracks if t.joint == "l_knee")

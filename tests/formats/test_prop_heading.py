@@ -17,7 +17,7 @@ from studio.core.time import TimeExpr
 from studio.edit import AddCharacter, AddProp, InsertClip, Macro
 from studio.engine import quaternion as quat
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.formats.xml_source import parse_bytes
 from studio.model.content import AnimationContent
 from studio.model.kinds import PropClass

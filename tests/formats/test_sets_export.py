@@ -15,8 +15,8 @@ from studio.cli import main
 from studio.edit import AddCharacter, AddProp, Macro
 from studio.engine.props import catalogue
 from studio.formats import eml
-from studio.formats.vrml_text import num
-from studio.formats.vrml_writer import SKY_COLOR
+from studio.formats.world.looks import SKY_COLOR
+from studio.formats.write.vrml97.text import num
 from studio.model.kinds import PropClass
 from studio.model.project import Character, Project, Prop
 from tests.test_viewer import TOOLS, problems, screenshot

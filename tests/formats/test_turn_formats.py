@@ -12,13 +12,15 @@ from studio.core.errors import InputError
 from studio.core.time import TimeExpr
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
-from studio.formats import eml, vrml97, x3d_motion
-from studio.formats.eml_write import to_bytes
-from studio.formats.vrml_export import build_world
-from studio.formats.vrml_humanoid import sampled_pose
-from studio.formats.vrml_motion import JointTrack, extract_humanoid_motion
-from studio.formats.vrml_writer import write_vrml
-from studio.formats.x3d_export import write_x3d
+from studio.formats import eml
+from studio.formats.eml.writer import to_bytes
+from studio.formats.read import vrml97
+from studio.formats.read import x3d as x3d_motion
+from studio.formats.read.humanoid_motion import JointTrack, extract_humanoid_motion
+from studio.formats.world import build_world
+from studio.formats.world.humanoid import sampled_pose
+from studio.formats.write.vrml97 import vrml_bytes
+from studio.formats.write.x3d import x3d_bytes
 from studio.formats.xml_source import parse_bytes
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project, character_tracks
@@ -108,8 +110,8 @@ def test_the_vrml_and_x3d_files_turn_and_move_the_root_as_the_pose_does(
     world = build_world(ev, tmp_path / "turns.eml", tmp_path / "turns.wrl")
     facing = quat.rotate(ev.pose("anna", np.array([9.0, 13.0])).rotations[:, 0], [0, 0, 1])
     assert np.allclose(np.degrees(np.arctan2(facing[:, 0], facing[:, 2])), [110.0, -70.0])
-    scene = vrml97.parse(write_vrml(world).decode("utf-8"), "turns.wrl")
+    scene = vrml97.parse(vrml_bytes(world).decode("utf-8"), "turns.wrl")
     (vrml,) = extract_humanoid_motion(scene)
     _check_root(vrml.tracks, ev, world.duration_s)
-    x3d = x3d_motion.parse_bytes(write_x3d(world), "turns.x3d")
+    x3d = x3d_motion.parse_bytes(x3d_bytes(world), "turns.x3d")
     _check_root(x3d.animations[0].tracks, ev, world.duration_s)

@@ -10,8 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from studio.core.errors import InputError, Severity
-from studio.formats import vrml97
-from studio.formats.vrml97 import VrmlScene
+from studio.formats.read import vrml97
+from studio.formats.read.vrml97 import VrmlScene
 
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference"
 HEADER = "#VRML V2.0 utf8\n"

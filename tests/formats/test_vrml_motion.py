@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from studio.core.errors import Severity
-from studio.formats import vrml97
-from studio.formats.vrml_motion import (
+from studio.formats.read import vrml97
+from studio.formats.read.humanoid_motion import (
     VrmlAnimation,
     extract_humanoid_motion,
     humanoid_joints,

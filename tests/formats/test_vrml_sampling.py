@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from studio.director.lighting import three_point_positions
-from studio.formats.spoken import evaluator_for, load_spoken
-from studio.formats.vrml_humanoid import sampled_pose, sparse_pose
-from studio.formats.vrml_scene import _cameras, _light_places, _shots
+from studio.formats.world.humanoid import sampled_pose, sparse_pose
+from studio.formats.world.scene import _cameras, _light_places, _shots
+from studio.pipeline.spoken import evaluator_for, load_spoken
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "projects_example"
 

@@ -12,8 +12,8 @@ import pytest
 from lxml import etree
 
 from studio.core.errors import InputError, Problem, Severity
-from studio.formats import x3d_motion
-from studio.formats.x3d_motion import X3dMotionFile
+from studio.formats.read import x3d as x3d_motion
+from studio.formats.read.x3d import X3dMotionFile
 
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference"
 JOE = REFERENCE / "animations" / "JoeKick.x3d"

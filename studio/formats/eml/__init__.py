@@ -17,8 +17,8 @@ from studio.core.atomic import atomic_write_bytes
 from studio.core.errors import InputError, Problem, Severity, errors_only
 from studio.engine.library import builtin_library
 from studio.engine.motion_json import read_motion_text
-from studio.formats.eml_read import LoadResult, read_source
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.reader import LoadResult, read_source
+from studio.formats.eml.writer import to_bytes
 from studio.formats.xml_source import XmlSource, parse_bytes, read_file
 from studio.model.project import Project
 

@@ -9,8 +9,8 @@ from collections.abc import Callable
 from lxml import etree
 
 from studio.core.time import TimeExpr, TimeSyntaxError, parse_duration
-from studio.formats.eml_markup import read_markup
-from studio.formats.eml_values import Values
+from studio.formats.eml.markup import read_markup
+from studio.formats.eml.values import Values
 from studio.model.content import (
     AnimationContent,
     CameraShotContent,

@@ -12,7 +12,7 @@ import re
 from lxml import etree
 
 from studio.core.time import TIME_ID_PATTERN
-from studio.formats.eml_values import Values
+from studio.formats.eml.values import Values
 from studio.model.markup import (
     MARKER_ELEMENT,
     SABLE_ELEMENTS,

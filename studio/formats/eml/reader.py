@@ -17,8 +17,8 @@ from studio.core.errors import Problem, Severity, SourceLocation
 from studio.core.ids import is_valid_id, next_id, unique_id
 from studio.core.time import TIME_ID_PATTERN
 from studio.engine.library import MotionLibrary
-from studio.formats.eml_clips import ClipReader
-from studio.formats.eml_values import Values
+from studio.formats.eml.clips import ClipReader
+from studio.formats.eml.values import Values
 from studio.formats.xml_source import XmlSource
 from studio.model.allen import AllenRelation
 from studio.model.content import ID_PREFIX, AnimationContent

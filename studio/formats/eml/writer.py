@@ -12,8 +12,8 @@ from __future__ import annotations
 from lxml import etree
 
 from studio.core.time import format_number, format_seconds
-from studio.formats.eml_clips import ITEM_ELEMENT
-from studio.formats.eml_markup import write_markup
+from studio.formats.eml.clips import ITEM_ELEMENT
+from studio.formats.eml.markup import write_markup
 from studio.model.content import (
     AnimationContent,
     CameraShotContent,

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from studio.core.errors import Problem, Severity, SourceLocation
-from studio.formats.vrml_nodes import NOWHERE, Route, VrmlNode, VrmlScene
+from studio.formats.read.vrml97.nodes import NOWHERE, Route, VrmlNode, VrmlScene
 
 Channel = Literal["rotation", "translation"]
 FloatArray = npt.NDArray[np.float64]

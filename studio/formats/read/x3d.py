@@ -1,7 +1,7 @@
 """H-Anim keyframe motion and skeletons from X3D files in the XML encoding.
 
 The XML becomes the VRML importer's node graph (DEF/USE, containerField children, ROUTEs), so
-vrml_motion's own code follows the ROUTEs, repairs keys and walks the skeleton; joint names are
+humanoid_motion's code follows the ROUTEs, repairs keys and walks the skeleton; joint names are
 turned into the studio's H-Anim 1.1 names. A ProtoDeclare's interpolators that are connected
 (IS) to `<joint>_rotation_changed` / `<joint>_translation_changed` outputs count as driving
 those joints, as LOA1_WalkAnimation.x3d is written.
@@ -21,14 +21,14 @@ from lxml import etree
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
 from studio.core.files import read_input_bytes
-from studio.formats.vrml_motion import (
+from studio.formats.read.humanoid_motion import (
     JOINT_TYPES,
     JointInfo,
     VrmlAnimation,
     extract_humanoid_motion,
     humanoid_joints,
 )
-from studio.formats.vrml_nodes import FieldValue, Route, VrmlNode, VrmlScene
+from studio.formats.read.vrml97.nodes import FieldValue, Route, VrmlNode, VrmlScene
 from studio.formats.xml_source import MAX_FILE_BYTES, XmlSource, index_elements
 
 _SKIPPED = frozenset(
@@ -255,7 +255,7 @@ class _SceneBuilder:
                 node.field_locations[attribute] = self.source.location(element, attribute)
 
     def _value(self, element: etree._Element, attribute: str, text: str) -> FieldValue:
-        """A field's value as vrml_nodes keeps it: numbers as a tuple, booleans, else text."""
+        """A field's value as the VRML97 reader's nodes keep it: numbers as a tuple, booleans, else text."""
         if attribute not in _NUMERIC_FIELDS:
             return text == "true" if text in ("true", "false") else text
         try:

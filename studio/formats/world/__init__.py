@@ -1,13 +1,13 @@
 """The world a project exports as: every track sampled on one master clock, encoding-free.
 
 `build_world` turns a project (its merged body motion, face, props, speech, music, camera and
-lights) into curves of keys against project time; studio.formats.vrml_writer writes them as
-VRML97 with H-Anim 1.1 PROTOs and studio.formats.x3d_export as X3D with HAnim 2.0 nodes. Keys
+lights) into curves of keys against project time; studio.formats.write.vrml97 writes them as
+VRML97 with H-Anim 1.1 PROTOs and studio.formats.write.x3d as X3D with HAnim 2.0 nodes. Keys
 that add nothing (a value equal to both neighbours at the printed precision) are dropped.
 
-The records are in studio.formats.vrml_world; the humanoids, faces, props and the scene around
-them are sampled by vrml_humanoid, vrml_face, vrml_props and vrml_scene. Their public names are
-importable from here too.
+The records are in `records`; the humanoids, faces, props and the scene around them are
+sampled by `humanoid`, `face`, `props` and `scene`, and `looks` holds the parts and colours both
+writers draw. Their public names are importable from here too.
 """
 
 from __future__ import annotations
@@ -17,11 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from studio.engine.evaluate import Evaluator
-from studio.formats.vrml_face import SMOOTH_SAMPLES, FaceKeys, curve_at, face_morph
-from studio.formats.vrml_humanoid import CHUNK_FRAMES, humanoid_world, sampled_pose
-from studio.formats.vrml_props import PLACEHOLDER, prop_world
-from studio.formats.vrml_scene import Shots, sample_scene, sounds
-from studio.formats.vrml_world import (
+from studio.formats.world.face import SMOOTH_SAMPLES, FaceKeys, curve_at, face_morph
+from studio.formats.world.humanoid import CHUNK_FRAMES, humanoid_world, sampled_pose
+from studio.formats.world.props import PLACEHOLDER, prop_world
+from studio.formats.world.records import (
     CUT_S,
     DECIMALS,
     Curve,
@@ -36,6 +35,7 @@ from studio.formats.vrml_world import (
     def_name,
     reduced,
 )
+from studio.formats.world.scene import Shots, sample_scene, sounds
 
 __all__ = [
     "CHUNK_FRAMES",

@@ -1,6 +1,5 @@
 """The face morph: the studio's face model on one character, sampled where its viseme and
-expression keys are, and written as two IndexedFaceSets under skullbase with their
-CoordinateInterpolators.
+expression keys are: per part (the mouth visemes move, the rest) its points over time.
 """
 
 from __future__ import annotations
@@ -14,14 +13,11 @@ from studio.engine.evaluate import Evaluator
 from studio.engine.face_keys import curve_value  # noqa: F401  (the curve rule face_curves follows)
 from studio.engine.humanoid import Skeleton
 from studio.face.model import face_model
-from studio.formats.vrml_text import Writer, num, rows, write_appearance
-from studio.formats.vrml_world import (
+from studio.formats.world.records import (
     CUT_S,
-    Curve,
     FaceMorph,
     FacePart,
     Float,
-    HumanoidWorld,
     reduced,
 )
 from studio.model.kinds import Interpolation, TrackKind, VisemeSet
@@ -133,42 +129,3 @@ def face_morph(
         parts.append(FacePart(name, local, reduced(times, points.reshape(len(times), -1))))
     skeleton = Skeleton.standard(character.loa, character.scale)
     return FaceMorph(tuple(parts), skeleton.center("skullbase"), character.scale)
-
-
-def write_face(w: Writer, h: HumanoidWorld) -> None:
-    """The face's IndexedFaceSets at their rest points, in skullbase's segment."""
-    face = h.face
-    w.open("Transform {")
-    w.line(f"translation {num(face.origin_m)}")
-    w.line(f"scale {num([face.scale] * 3)}")
-    w.open("children [")
-    for part in face.parts:
-        w.open(f"DEF {h.prefix}face_{part.name} Shape {{")
-        write_appearance(w, f"{h.prefix}skin")
-        w.open("geometry IndexedFaceSet {")
-        w.line("creaseAngle 1.2")
-        w.open(f"coord DEF {h.prefix}face_{part.name}_points Coordinate {{")
-        w.block("point", rows(part.points.first.reshape(-1, 3)))
-        w.close()
-        w.block("coordIndex", (f"{a} {b} {c} -1," for a, b, c in part.triangles.tolist()))
-        w.close()
-        w.close()
-    w.close("]")
-    w.close()
-
-
-def write_face_morphs(w: Writer, h: HumanoidWorld, d: float, routes: list[str]) -> None:
-    """A CoordinateInterpolator per face part that moves, routed to its points."""
-    for part in h.face.parts:
-        if part.points.animated:
-            name = f"{h.prefix}face_{part.name}"
-            _coordinate_morph(w, name, part.points, d, routes)
-
-
-def _coordinate_morph(w: Writer, name: str, curve: Curve, d: float, routes: list[str]) -> None:
-    w.open(f"DEF {name}_morph CoordinateInterpolator {{")
-    w.block("key", (f"{t / d:.5f}," for t in curve.times.tolist()))
-    w.block("keyValue", rows(curve.values.reshape(-1, 3)))
-    w.close()
-    routes.append(f"ROUTE Clock.fraction_changed TO {name}_morph.set_fraction")
-    routes.append(f"ROUTE {name}_morph.value_changed TO {name}_points.set_point")

@@ -1,5 +1,6 @@
 """The scene around the figures: speech and music as Sounds on the master clock, the director's
-camera as one Viewpoint and the three-point lights as PointLights, stepping at cuts and cues.
+camera and the three-point lights, sampled where they step (at cuts and cues) for one
+Viewpoint and its PointLights.
 Each shot's camera films from where the preview's does: moved off props and characters that
 would hide its target (studio/director/occlusion.py).
 """
@@ -11,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-from studio import __version__
 from studio.core.atomic import atomic_write_bytes
 from studio.director.cinematography import ShotCamera, place_in_time, shot_target
 from studio.director.lighting import three_point_positions
@@ -19,22 +19,19 @@ from studio.director.occlusion import Surroundings
 from studio.director.tracking import figure_during
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
-from studio.formats.vrml_text import (
-    Writer,
-    num,
-    quoted,
-    rotation_text,
-    write_interpolator,
-    write_scalar,
+from studio.formats.world.records import (
+    CUT_S,
+    Float,
+    LightWorld,
+    SoundWorld,
+    World,
+    def_name,
+    reduced,
 )
-from studio.formats.vrml_world import CUT_S, Float, LightWorld, SoundWorld, World, def_name, reduced
 from studio.model.content import CameraShotContent, LightContent, MusicContent, SpeechContent
 from studio.model.kinds import CameraAngle, LightRole, ShotDistance
 from studio.model.project import Character, Clip, Project
 from studio.model.schedule import Schedule
-
-SKY_COLOR = (0.2, 0.3, 0.5)
-"""The plain background, so a figure's pixels are easy to find."""
 
 
 def _audio_url(project_file: Path, audio: str, out_dir: Path) -> tuple[str, bool]:
@@ -264,78 +261,3 @@ def sample_scene(
                 reduced(t_cam, np.array(levels)),
             )
         )
-
-
-def write_scene(w: Writer, world: World) -> None:
-    """World info, navigation, background, the camera, the master clock, lights and sounds."""
-    w.line(
-        f'WorldInfo {{ title "{quoted(world.title)}" info [ "exported by studio {__version__}" ] }}'
-    )
-    w.line(
-        f'NavigationInfo {{ type [ "EXAMINE" "ANY" ] headlight {"FALSE" if world.lights else "TRUE"} }}'
-    )
-    w.line(f"Background {{ skyColor [ {num(SKY_COLOR)} ] }}")
-    w.open("DEF Camera Viewpoint {")
-    w.line(f"position {num(world.camera_position.first)}")
-    w.line(f"orientation {rotation_text(world.camera_orientation.first)}")
-    w.line(f"fieldOfView {num([world.field_of_view_rad])}")
-    w.line('description "director camera"')
-    w.close()
-    w.line("# The master clock: every track's keys are fractions of the project's duration.")
-    w.line(
-        f"DEF Clock TimeSensor {{ cycleInterval {num([world.duration_s])} loop FALSE startTime 0 }}"
-    )
-    for light in world.lights:
-        w.open(f"DEF {light.role.value}_light PointLight {{")
-        w.line(f"location {num(light.location.first)}")
-        w.line(f"color {num(light.color.first)}")
-        w.line(f"intensity {num(light.intensity.first)}")
-        w.line("radius 100")
-        w.close()
-    for s in world.sounds:
-        w.open(f"DEF {s.ident}_sound Sound {{")
-        w.line(f"location {num(s.location)}")
-        w.line("maxFront 40 maxBack 40")
-        w.line(
-            f'source DEF {s.ident}_audio AudioClip {{ url "{quoted(s.url)}" startTime {num([s.start_s])} }}'
-        )
-        w.close()
-
-
-def write_scene_animations(w: Writer, world: World, routes: list[str]) -> None:
-    """Interpolators of the camera's and the lights' animated fields, on the master clock."""
-    d = world.duration_s
-    if world.camera_position.animated:
-        write_interpolator(
-            w,
-            "Position",
-            "Camera_position",
-            world.camera_position,
-            d,
-            routes,
-            "Camera.set_position",
-        )
-    if world.camera_orientation.animated:
-        write_interpolator(
-            w,
-            "Orientation",
-            "Camera_orientation",
-            world.camera_orientation,
-            d,
-            routes,
-            "Camera.set_orientation",
-        )
-    for light in world.lights:
-        name = f"{light.role.value}_light"
-        if light.location.animated:
-            write_interpolator(
-                w, "Position", f"{name}_location", light.location, d, routes, f"{name}.set_location"
-            )
-        if light.color.animated:
-            write_interpolator(
-                w, "Color", f"{name}_color", light.color, d, routes, f"{name}.set_color"
-            )
-        if light.intensity.animated:
-            write_scalar(
-                w, f"{name}_intensity", light.intensity, d, routes, f"{name}.set_intensity"
-            )

@@ -29,6 +29,8 @@ PROFILES: dict[str, frozenset[str]] = {
 }
 """Per realizer target, the BML 1.0 behaviours it plays (SmartBody drives the face through
 FACS action units rather than faceLexeme; Greta has no posture shifts)."""
+BML_TARGETS = tuple(PROFILES)
+"""The realisers the BML export writes for, the first the default."""
 HEAD = {"nod": "NOD", "shake_head": "SHAKE"}
 POSTURE = {"sit_down": "SITTING", "stand_up": "STANDING", "stand": "STANDING", "lie_down": "LYING"}
 GESTURE = {

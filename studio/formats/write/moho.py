@@ -40,7 +40,7 @@ def mouth_cues(
     return sorted(cues, key=lambda c: c[0])
 
 
-def moho_switch(
+def moho_switch_bytes(
     project: Project,
     speech: ProjectSpeech,
     schedule: Schedule,

@@ -1,4 +1,4 @@
-"""Writes a sampled world (studio.formats.vrml_export) as X3D 3.3 in the XML encoding.
+"""Writes a sampled world (studio.formats.world) as X3D 3.3 in the XML encoding.
 
 The same world as the VRML97 export, for today's viewers: profile Immersive with the H-Anim
 component, HAnimHumanoid/HAnimJoint/HAnimSegment/HAnimSite nodes named with HAnim 2.0 joint
@@ -12,18 +12,18 @@ from lxml import etree
 
 from studio import __version__
 from studio.engine import quaternion as quat
-from studio.formats.vrml_export import Curve, HumanoidWorld, PropWorld, World, def_name
-from studio.formats.vrml_props import looks, turned
-from studio.formats.vrml_writer import (
+from studio.formats.world.looks import (
     PROP_COLOR,
     SKIN,
     SKY_COLOR,
     Part,
     body_parts,
-    num,
+    looks,
     primitive_parts,
-    rotation_text,
+    turned,
 )
+from studio.formats.world.records import Curve, HumanoidWorld, PropWorld, World, def_name
+from studio.formats.write.vrml97.text import num, rotation_text
 
 Element = etree._Element
 
@@ -286,7 +286,7 @@ def _animations(doc: _Doc, scene: Element, world: World) -> None:
                 doc.interpolator(scene, kind, f"{name}_{field}", curve, d, (name, f"set_{field}"))
 
 
-def write_x3d(world: World) -> bytes:
+def x3d_bytes(world: World) -> bytes:
     """The whole world as an X3D 3.3 XML document."""
     root = etree.Element("X3D", profile="Immersive", version="3.3")
     head = etree.SubElement(root, "head")

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
-from studio.formats import vrml_tokens
-from studio.formats.vrml_nodes import (
+from studio.formats.read.vrml97 import tokens as vrml_tokens
+from studio.formats.read.vrml97.nodes import (
     BUILTIN_NODE_TYPES,
     DECLARATION_KINDS,
     FIELD_TYPES,
@@ -27,7 +27,7 @@ from studio.formats.vrml_nodes import (
     VrmlNode,
     VrmlScene,
 )
-from studio.formats.vrml_tokens import EOF, NAME, NUMBER, PUNCT, STRING, Token, number_value
+from studio.formats.read.vrml97.tokens import EOF, NAME, NUMBER, PUNCT, STRING, Token, number_value
 
 MAX_NESTING = 200
 """Nodes nested deeper than this are refused (an H-Anim figure with fingers nests ~60 deep)."""

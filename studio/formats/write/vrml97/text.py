@@ -5,15 +5,12 @@ with DEF/USE appearances, and interpolators keyed on the master clock with their
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
 
 import numpy as np
 
 from studio.engine import quaternion as quat
-from studio.formats.vrml_world import Curve, Float
-
-SKIN = (0.85, 0.62, 0.48)
-PROP_COLOR = (0.55, 0.5, 0.45)
+from studio.formats.world.looks import PROP_COLOR, SKIN, Part
+from studio.formats.world.records import Curve, Float
 
 
 def num(values: Float | tuple[float, ...] | list[float]) -> str:
@@ -73,16 +70,6 @@ class Writer:
         pad = "  " * self.depth
         self.lines.extend(pad + v for v in values)
         self.close("]")
-
-
-@dataclass(frozen=True)
-class Part:
-    """A drawable primitive in the joint's frame: shape, size, centre, VRML rotation."""
-
-    shape: str  # "cylinder" (radius, height), "sphere" (radius), "box" (x, y, z), "ellipsoid"
-    size: tuple[float, ...]
-    center: Float
-    rotation: Float
 
 
 def write_shape(
