@@ -17,12 +17,12 @@ from studio.core.time import TimeExpr
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.edit.base import Command
 from studio.formats import eml
-from studio.formats.spoken import evaluator_for, load_spoken
-from studio.formats.vrml_export import build_world
-from studio.formats.vrml_writer import write_vrml
+from studio.formats.world import build_world
+from studio.formats.write.vrml97 import vrml_bytes
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.markup import Markup
 from studio.model.project import Character, Clip, Project
+from studio.pipeline.spoken import evaluator_for, load_spoken
 
 DURATION_S = 600.0
 LINES = ("Hello there, how are you today?", "I am fine, thank you.", "Let us walk to the door.")
@@ -57,12 +57,12 @@ def main() -> None:
         start = time.perf_counter()
         ev = evaluator_for(result, schedule)
         world = build_world(ev, path, out)
-        data = write_vrml(world)
+        data = vrml_bytes(world)
         atomic_write_bytes(out, data, keep_backup=False)
         export_s = time.perf_counter() - start
         # The baseline: only turning the sampled world into those bytes and writing them.
         start = time.perf_counter()
-        atomic_write_bytes(out, write_vrml(world), keep_backup=False)
+        atomic_write_bytes(out, vrml_bytes(world), keep_backup=False)
         serialise_s = time.perf_counter() - start
     ratio = export_s / max(serialise_s, 1e-9)
     report = {

@@ -17,7 +17,7 @@ from studio.cli.engine_cmds import pose_json
 from studio.engine.prop_motion import prop_transforms
 from studio.engine.props import catalogue
 from studio.formats import eml
-from studio.formats.spoken import evaluator_for, load_spoken
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.png import decode_png
 from tests.conftest import EXAMPLES
 

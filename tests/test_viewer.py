@@ -18,12 +18,12 @@ from studio.core.time import TimeExpr
 from studio.edit import AddCharacter, InsertClip, Macro
 from studio.engine import quaternion as quat
 from studio.formats import eml
-from studio.formats.spoken import evaluator_for, load_spoken
-from studio.formats.vrml_export import build_world
-from studio.formats.vrml_writer import SKY_COLOR
+from studio.formats.world import build_world
+from studio.formats.world.looks import SKY_COLOR
 from studio.model.content import AnimationContent, CameraShotContent
 from studio.model.kinds import ShotDistance
 from studio.model.project import Character, Clip, Project
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from tests.formats.test_vrml_export import EXAMPLES, composed_project
 
 TOOLS = ("tovrmlx3d", "view3dscene", "xvfb-run")

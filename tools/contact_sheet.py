@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from studio.cli.render_cmd import free_camera, parse_size
-from studio.formats.spoken import evaluator_for, load_spoken
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.png import write_png
 from studio.preview.renderer import offscreen_renderer
 from studio.preview.scene import SceneBuilder

@@ -2,7 +2,7 @@
 skeleton, so that every mapped bone points the same way in the world as the performer's did.
 
 The engine never imports the BVH reader: anything shaped like `MotionSource` (as
-`studio.formats.bvh.BvhMotion` is) can be retargeted.
+`studio.formats.read.bvh.BvhMotion` is) can be retargeted.
 
 How it works. A BVH joint rotates in its parent's frame, its rest pose given by the OFFSETs
 (CMU's is a T-pose, arms out); an H-Anim joint rotates about its own centre, at rest arms down.

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from studio.composer.compose import WORDS_META, Composition, compose
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.allen import AllenRelation as R
 from studio.model.allen import relation_between
 from studio.model.content import AnimationContent, SpeechContent

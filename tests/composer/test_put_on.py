@@ -11,7 +11,7 @@ from studio.engine.evaluate import Evaluator
 from studio.engine.grasp import site_transform
 from studio.engine.prop_motion import GRASP_EVENTS, prop_transforms
 from studio.engine.props import catalogue
-from studio.formats.vrml_props import prop_world
+from studio.formats.world.props import prop_world
 from studio.model.allen import AllenRelation as R
 from studio.model.content import AnimationContent
 from studio.model.project import Clip, Project, Relation

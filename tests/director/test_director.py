@@ -9,7 +9,7 @@ import pytest
 from studio.core.time import TimeExpr
 from studio.director import direct, plan
 from studio.director.rules import DirectorRulesError
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import CameraShotContent
 from studio.model.kinds import CameraAngle, Expression, ShotDistance
 from studio.model.project import Clip, Project

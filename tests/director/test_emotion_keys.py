@@ -5,7 +5,7 @@ from __future__ import annotations
 from studio.core.time import TimeExpr
 from studio.director.director import plan
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import AnimationContent
 from studio.model.kinds import CameraAngle, Emotion
 from studio.model.project import Character, Clip, EmotionKey, Project, character_tracks

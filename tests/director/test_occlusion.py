@@ -26,11 +26,11 @@ from studio.director.occlusion import (
     orbited,
 )
 from studio.formats import eml
-from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import AnimationContent, CameraShotContent
 from studio.model.kinds import CameraAngle, ShotDistance
 from studio.model.project import Character, Clip, Project, Prop, character_tracks
 from studio.model.schedule import resolve
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.camera import CameraView, default_turn, framing_camera, from_shot
 from studio.preview.scene import CharacterFrame, Scene, SceneBuilder, head_top
 from tests.director import cast

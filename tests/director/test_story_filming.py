@@ -16,11 +16,11 @@ from studio.director.lighting import camera_at
 from studio.director.occlusion import Surroundings, blockers
 from studio.director.sets import filmed_sets
 from studio.director.tracking import tracks_for
-from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import AnimationContent, CameraShotContent, SpeechContent
 from studio.model.kinds import TrackKind
 from studio.model.project import Project
 from studio.model.schedule import Schedule
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.camera import CameraView
 from studio.preview.scene import SceneBuilder
 

@@ -11,7 +11,7 @@ import pytest
 from studio.core.time import TimeExpr, TimeRange
 from studio.edit import AddCharacter, AddRelation, Command, InsertClip
 from studio.engine.relations_fix import FIT_LEAD_S, enforce_relations
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.allen import AllenRelation, relation_between
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.markup import Markup

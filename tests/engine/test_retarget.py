@@ -11,7 +11,7 @@ import pytest
 from studio.engine import quaternion as quat
 from studio.engine import retarget as rt
 from studio.engine.humanoid import PoseResult, Skeleton
-from studio.formats import bvh
+from studio.formats.read import bvh
 
 REFERENCE = Path("/work/shared/reference/bvh")
 CMU = REFERENCE / "cmu_12_01_walk.bvh"

@@ -23,7 +23,7 @@ from studio.engine.temporal import (
     repeat,
     solve_move,
 )
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.allen import AllenRelation, relation_between
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.kinds import BodyChannel

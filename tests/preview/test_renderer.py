@@ -19,10 +19,10 @@ from numpy.typing import NDArray
 from studio.cli import main, render_cmd
 from studio.core.time import TimeExpr
 from studio.engine.evaluate import Evaluator
-from studio.formats.spoken import evaluator_for, load_spoken
 from studio.model.content import CameraShotContent
 from studio.model.kinds import CameraAngle, ShotDistance, TrackKind
 from studio.model.project import Character, Clip, Project, character_tracks
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.camera import CameraView, framing_camera, orbit_camera
 from studio.preview.png import decode_png, encode_png, png_size
 from studio.preview.renderer import PreviewUnavailable, Renderer, headless_context

@@ -44,7 +44,7 @@ def child(out: Path) -> int:
     """Run under Xvfb: show the widget, grab its framebuffer, write what was seen to `out`."""
     from PySide6.QtWidgets import QApplication
 
-    from studio.formats.spoken import evaluator_for, load_spoken
+    from studio.pipeline.spoken import evaluator_for, load_spoken
     from studio.preview.scene import SceneBuilder
     from studio.preview.widget import GLPreview, PreviewView
 

@@ -22,11 +22,11 @@ from studio.edit import AddCharacter
 from studio.engine import quaternion as quat
 from studio.engine.evaluate import Evaluator
 from studio.engine.prop_motion import prop_events, prop_places
-from studio.formats.eml_write import to_bytes
-from studio.formats.spoken import evaluator_for, load_spoken
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import AnimationContent, SpeechContent
 from studio.model.project import Character, Clip, Project
 from studio.model.schedule import Schedule
+from studio.pipeline.spoken import evaluator_for, load_spoken
 from studio.preview.scene import SceneBuilder
 from tests.stories.stories import STORIES, Story
 
