@@ -7,21 +7,25 @@ unexpected failure, which is a bug (the traceback is shown only with STUDIO_DEBU
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
 import os
+import socket
 import sys
 import traceback
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from studio import __version__
-from studio.cli import compose_cmd, engine_cmds, export_cmd, render_cmd
-from studio.core.errors import InputError, StudioError
+from studio.cli import compose_cmd, engine_cmds, export_cmd, render_batch, render_cmd, voice_cmd
+from studio.core.errors import InputError, StudioError, UsageError
+from studio.pipeline.motion_import import importers_text
 
 EXIT_OK, EXIT_BUG, EXIT_INPUT = 0, 1, 2
 
 COMMANDS = (
-    "info", "validate", "compose", "add", "pose", "import", "speak", "direct", "export", "render",
+    "info", "validate", "compose", "add", "pose", "import", "speak", "direct", "export", "render", "voice",
+    "render-batch",
 )  # fmt: skip
 """The subcommands (SPEC.md's, plus `speak`); anything else is a project file to open."""
 
@@ -29,8 +33,8 @@ COMMANDS = (
 def _cmd_info(args: argparse.Namespace) -> int:
     from studio.engine.registration import find_conflicts
     from studio.formats import eml
-    from studio.formats.spoken import load_spoken
     from studio.model.summary import summarize, summary_text
+    from studio.pipeline.spoken import load_spoken
 
     result, speech, schedule = load_spoken(args.file)
     extra = [p.format() for p in eml.warnings_of(result)] + speech.warnings
@@ -40,7 +44,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     ]
     info = summarize(result.project, schedule, extra, conflicts)
     if args.json:
-        json.dump(info, sys.stdout, indent=2)
+        # allow_nan=False: a non-finite number is a bug to report, never `Infinity` (not JSON).
+        json.dump(info, sys.stdout, indent=2, allow_nan=False)
         sys.stdout.write("\n")
     else:
         print(summary_text(info))
@@ -84,13 +89,20 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("text", metavar="TEXT")
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
     p.add_argument("--into", metavar="IN.eml", help="append to this project")
-    p.add_argument("--at", type=float, metavar="SECONDS", help="start here, not at the end")
+    p.add_argument(
+        "--at",
+        type=engine_cmds.time_offset_argument,
+        metavar="SECONDS",
+        help="start here, not at the end",
+    )
     p.add_argument("--narrate", action="store_true", help="a narrator reads the story")
     p.add_argument("--no-speech", action="store_true", help="do not synthesise or lip-sync")
     p.set_defaults(run=compose_cmd.cmd_compose)
     p = sub.add_parser("pose", help="the evaluated pose of every character at a time")
     p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--time", type=float, required=True, metavar="T", help="seconds")
+    p.add_argument(
+        "--time", type=engine_cmds.time_argument, required=True, metavar="T", help="seconds"
+    )
     p.add_argument("--json", action="store_true", help="one JSON object (SPEC.md)")
     p.set_defaults(run=engine_cmds.cmd_pose)
     p = sub.add_parser(
@@ -102,14 +114,14 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("--character", required=True, metavar="NAME")
     p.add_argument("--animation", required=True, metavar="ANIM")
-    p.add_argument("--start", type=float, default=None, metavar="T")
+    p.add_argument("--start", type=engine_cmds.time_offset_argument, default=None, metavar="T")
     p.add_argument("--loops", type=int, default=1, metavar="N")
     p.set_defaults(run=engine_cmds.cmd_add)
     p = sub.add_parser(
         "import",
-        help="import H-Anim VRML97 (.wrl, .wrl.gz), X3D (.x3d) or BVH (.bvh) motion",
-        description="Imports every animation in MOTION into the project's library (motion files"
-        " in OUT.assets/) and places each as a clip, one after another.",
+        help=f"import {importers_text()} motion",
+        description=f"Imports every animation in MOTION ({importers_text()}) into the project's"
+        " library (motion files in OUT.assets/) and places each as a clip, one after another.",
     )
     p.add_argument("motion", metavar="MOTION")
     p.add_argument("-o", dest="out", required=True, metavar="OUT.eml")
@@ -133,22 +145,10 @@ def _subcommands() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("-o", dest="out", metavar="OUT.eml")
     p.set_defaults(run=engine_cmds.cmd_direct)
-    p = sub.add_parser(
-        "export",
-        help="export the world: VRML97 (H-Anim), X3D, BML, MOHO lip-sync",
-        description="Writes the project as a VRML97 world with H-Anim 1.1 humanoids, and"
-        " optionally as X3D, BML 1.0 and a MOHO switch file; see docs/exports.md.",
-    )
-    p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--vrml", required=True, metavar="OUT.wrl")
-    p.add_argument("--x3d", metavar="OUT.x3d")
-    p.add_argument("--bml", metavar="OUT.bml")
-    p.add_argument("--bml-target", default="generic", choices=("generic", "smartbody", "greta"))
-    p.add_argument("--dat", metavar="OUT.dat", help="MOHO switch file of a speaker's lip-sync")
-    p.add_argument("--character", metavar="ID", help="whose speech --dat exports (default: first)")
-    p.add_argument("--fps", type=float, default=30.0, help="samples per second (default 30)")
-    p.set_defaults(run=export_cmd.cmd_export)
+    export_cmd.add_parser(sub)
     render_cmd.add_parser(sub)
+    render_batch.add_parser(sub)
+    voice_cmd.add_parser(sub)
     return parser
 
 
@@ -163,9 +163,69 @@ def _gui_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _open_studio(file: str | None) -> int:
-    from studio.ui.app import run_studio
+GUI_HELP = (
+    "set DISPLAY (or WAYLAND_DISPLAY) to a running display, or run under xvfb-run;"
+    " QT_QPA_PLATFORM=offscreen for tests. The commands (studio --help) need no display."
+)
 
+
+def _x_display_reachable(display: str) -> bool:
+    """False only when DISPLAY names a local X server (`:N`, `:N.S`) that has no socket;
+    anything else (a remote host, XQuartz's paths) is left to Qt."""
+    host, _, rest = display.rpartition(":")
+    number = rest.split(".")[0]
+    if host not in ("", "unix") or not number.isdigit():
+        return True
+    path = f"/tmp/.X11-unix/X{number}"
+    for address in (path, "\0" + path):  # the file, then Linux's abstract socket
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+            try:
+                s.connect(address)
+                return True
+            except OSError:
+                continue
+    return False
+
+
+def display_problem(env: Mapping[str, str]) -> str | None:
+    """Why Qt could not open a window with this environment, or None. Qt itself aborts the
+    process (SIGABRT) when its platform plugin finds no display, so the studio asks first."""
+    wanted = [p.split(":")[0] for p in env.get("QT_QPA_PLATFORM", "").split(";") if p]
+    if any(p not in ("xcb", "wayland", "wayland-egl") for p in wanted):
+        return None  # offscreen, minimal, eglfs, vnc ...: no display server needed
+    if env.get("WAYLAND_DISPLAY") and (not wanted or any(p != "xcb" for p in wanted)):
+        return None
+    if "xcb" not in wanted and wanted:
+        return f"no display to open the window on: WAYLAND_DISPLAY is not set; {GUI_HELP}"
+    display = env.get("DISPLAY", "")
+    if not display:
+        return f"no display to open the window on: DISPLAY is not set; {GUI_HELP}"
+    if not _x_display_reachable(display):
+        return f"no X server answers on DISPLAY={display}; {GUI_HELP}"
+    try:
+        ctypes.CDLL("libxcb-cursor.so.0")
+    except OSError:
+        return (
+            "Qt's X11 platform needs libxcb-cursor0: sudo apt-get install libxcb-cursor0"
+            " (or sudo bash packaging/setup.sh)"
+        )
+    return None
+
+
+def _open_studio(file: str | None) -> int:
+    problem = display_problem(os.environ)
+    if problem is not None:
+        raise UsageError(problem)
+    try:
+        from studio.ui.app import run_studio
+    except (ImportError, OSError) as e:
+        if isinstance(e, ImportError) and (e.name or "").startswith("studio"):
+            raise  # the studio's own import: a bug, not the machine
+        raise UsageError(
+            f"cannot load Qt or OpenGL for the window ({e}); install the libraries that"
+            " packaging/debian-packages.txt lists (sudo bash packaging/setup.sh)."
+            " The commands (studio --help) work without them."
+        ) from None
     return run_studio(Path(file) if file else None)
 
 
@@ -195,19 +255,32 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
-        # The reader of our output went away (`studio info F | head`): nothing more to say.
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return EXIT_OK
+        return _broken_pipe()
+    except OSError as e:
+        if e.filename is None:
+            return _internal_error(e)
+        # A write that no command wrapped in studio.core.files.writing (a cache, a frame):
+        # still the environment's refusal, not a bug, so a message and exit 2.
+        print(f"studio: cannot use {os.fsdecode(e.filename)}: {e.strerror}", file=sys.stderr)
+        return EXIT_INPUT
     except Exception as e:
-        print(f"studio: internal error ({type(e).__name__}: {e}); this is a bug.", file=sys.stderr)
-        if os.environ.get("STUDIO_DEBUG"):
-            traceback.print_exc()
-        else:
-            print(
-                "studio: run again with STUDIO_DEBUG=1 to see where it happened.", file=sys.stderr
-            )
-        return EXIT_BUG
+        return _internal_error(e)
+
+
+def _broken_pipe() -> int:
+    # The reader of our output went away (`studio info F | head`): nothing more to say.
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return EXIT_OK
+
+
+def _internal_error(e: BaseException) -> int:
+    print(f"studio: internal error ({type(e).__name__}: {e}); this is a bug.", file=sys.stderr)
+    if os.environ.get("STUDIO_DEBUG"):
+        traceback.print_exc()
+    else:
+        print("studio: run again with STUDIO_DEBUG=1 to see where it happened.", file=sys.stderr)
+    return EXIT_BUG
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,26 +13,63 @@ from typing import Any
 import numpy as np
 
 from studio.core.errors import InputError, UsageError
-from studio.core.ids import slug, unique_id
-from studio.core.time import TimeExpr, format_number
+from studio.core.files import writing
+from studio.core.time import MAX_CLOCK_VALUE_S, TimeExpr, format_number
 from studio.edit import AddCharacter, InsertClip, Macro
-from studio.edit.base import Command
-from studio.edit.keys import RemoveKey
+from studio.edit.structure import MAX_FRAME_RATE
 from studio.engine import quaternion as quat
 from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.prop_motion import prop_places
 from studio.engine.registration import channel_for, registration_row
-from studio.engine.relations_fix import RelationFix, enforce_relations
+from studio.engine.relations_fix import RelationFix
 from studio.formats import eml
-from studio.formats.eml_read import LoadResult
-from studio.formats.spoken import evaluator_for, load_spoken
-from studio.model.content import AnimationContent, SpeechContent
+from studio.formats.eml.reader import LoadResult
+from studio.model.content import AnimationContent
 from studio.model.kinds import TrackKind
-from studio.model.project import Character, Clip, Project, VisemeKey, track_id
+from studio.model.project import Clip, Project, track_id
 from studio.model.schedule import Schedule, resolve
-from studio.speech.project_speech import ProjectSpeech, audio_commands, timings_of
+from studio.pipeline.project_import import character_for
+from studio.pipeline.spoken import evaluator_for, load_spoken
+from studio.speech.project_speech import ProjectSpeech
 
 Json = dict[str, Any]
+
+
+def time_offset_argument(text: str) -> float:
+    """argparse type of an option in seconds that may be negative (`--start`, `--at`): a
+    finite number within the longest clock value EML takes; else argparse's exit 2."""
+    try:
+        x_s = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, not '{text}'") from None
+    # float() takes 'nan', 'inf' and '1e999': none of them is a time.
+    if not math.isfinite(x_s) or abs(x_s) > MAX_CLOCK_VALUE_S:
+        raise argparse.ArgumentTypeError(
+            f"must be a finite number of seconds (at most {format_number(MAX_CLOCK_VALUE_S)}),"
+            f" not '{text}'"
+        )
+    return x_s
+
+
+def frame_rate_argument(text: str) -> float:
+    """argparse type of `--fps`: frames per second, above 0 and at most MAX_FRAME_RATE."""
+    try:
+        fps = float(text)
+    except ValueError:
+        fps = math.nan
+    if not 0.0 < fps <= MAX_FRAME_RATE:  # also false for nan
+        raise argparse.ArgumentTypeError(
+            f"must be frames per second, above 0 and at most {MAX_FRAME_RATE:g}, not '{text}'"
+        )
+    return fps
+
+
+def time_argument(text: str) -> float:
+    """argparse type of a time in the project (`--time`): seconds, finite and 0 or more."""
+    x_s = time_offset_argument(text)
+    if x_s < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more seconds, not '{text}'")
+    return x_s
 
 
 def _round(values: np.ndarray) -> list[float]:
@@ -70,7 +108,7 @@ def cmd_pose(args: argparse.Namespace) -> int:
     result, _, schedule = load_spoken(args.file)
     info = pose_json(result, float(args.time), schedule)
     if args.json:
-        json.dump(info, sys.stdout, indent=1)
+        json.dump(info, sys.stdout, indent=1, allow_nan=False)
         sys.stdout.write("\n")
         return 0
     print(pose_text(info))
@@ -111,14 +149,6 @@ def _load_or_new(path: Path) -> tuple[LoadResult | None, Project]:
     return None, Project(title=path.stem)
 
 
-def _character_for(project: Project, name: str) -> tuple[str, list[Command]]:
-    for c in project.characters:
-        if name in (c.id, c.name):
-            return c.id, []
-    ident = unique_id(slug(name, "actor"), project.ids())
-    return ident, [AddCharacter(Character(ident, name))]
-
-
 def add_clip_commands(
     project: Project,
     result: LoadResult | None,
@@ -136,7 +166,7 @@ def add_clip_commands(
         raise UsageError(f"unknown animation '{animation}'{also}; see docs/motions.md")
     if loops < 1:
         raise UsageError(f"--loops must be 1 or more, not {loops}")
-    char_id, commands = _character_for(project, character)
+    char_id, commands = character_for(project, character)
     channel = channel_for(registration_row(motion, project.registration.get(animation)))
     track = track_id(TrackKind.BODY, char_id, channel)
     if start_s is None:
@@ -172,10 +202,8 @@ def cmd_add(args: argparse.Namespace) -> int:
     if not project.characters and not any(isinstance(c, AddCharacter) for c in macro.children):
         raise InputError.at(str(path), 1, 1, "no character to add the animation to")
     macro.do(project)
-    try:
+    with writing(path):
         eml.write(project, path)
-    except OSError as e:
-        raise UsageError(f"cannot write {path}: {e.strerror}") from None
     clip = project.clip(clip_id)
     print(
         f"{path}: added {args.animation} as {clip_id} on {track} at {clip.start}"
@@ -184,15 +212,10 @@ def cmd_add(args: argparse.Namespace) -> int:
     return 0
 
 
-def _assets_dir(out: Path) -> Path:
-    return out.with_name(out.stem + ".assets")
-
-
 def cmd_import(args: argparse.Namespace) -> int:
     """Import every animation in MOTION into the project's library and place each as a clip."""
-    from studio.engine.motion_json import motion_to_json
-    from studio.formats.motion_import import import_motion_file
-    from studio.model.project import MotionRef
+    from studio.pipeline.motion_import import import_motion_file
+    from studio.pipeline.project_import import assets_dir, plan_import, write_files
 
     source = Path(args.motion)
     if not source.is_file():
@@ -205,33 +228,16 @@ def cmd_import(args: argparse.Namespace) -> int:
         print(w.format(), file=sys.stderr)
     if not imported.motions:
         raise InputError.at(str(source), 1, 1, "no humanoid animation found in this file")
-    assets = _assets_dir(out)
-    assets.mkdir(parents=True, exist_ok=True)
     known = set(builtin_library()) | {m.name for m in project.motions}
-    library = base.library if base is not None else builtin_library()
-    placed = []
-    for motion in imported.motions:
-        name = unique_id(motion.name, known)
-        known.add(name)
-        data = json.dumps(motion_to_json(motion), indent=1).encode()
-        from studio.core.atomic import atomic_write_bytes
-
-        atomic_write_bytes(assets / f"{name}.motion.json", data, keep_backup=False)
-        project.motions.append(MotionRef(name, f"{assets.name}/{name}.motion.json"))
-        library = library.with_motions([_renamed(motion, name)])
-        result = LoadResult(project, library=library)
-        macro, clip_id, track = add_clip_commands(project, result, "Actor", name, None, 1)
-        macro.do(project)
-        placed.append(f"{name} as {clip_id} on {track}")
-    eml.write(project, out)
-    print(f"{out}: imported {len(placed)} animation(s) from {source.name}: " + "; ".join(placed))
+    plan = plan_import(imported, source, project, out, known, "Actor")
+    with writing(assets_dir(out)):
+        write_files(plan)
+    plan.macro.do(project)
+    with writing(out):
+        eml.write(project, out)
+    placed = "; ".join(plan.placed)
+    print(f"{out}: imported {len(plan.placed)} animation(s) from {source.name}: {placed}")
     return 0
-
-
-def _renamed(motion: Any, name: str) -> Any:
-    import dataclasses
-
-    return dataclasses.replace(motion, name=name)
 
 
 @dataclass(frozen=True)
@@ -250,69 +256,15 @@ def speak_into(
     library: MotionLibrary | None = None,
 ) -> Spoken:
     """Keep every relation on the lines' real lengths, write each line's WAV beside `out`,
-    point the clips at them and lip-sync every line. `schedule` is resolved with `speech`;
-    `library` is the project's motions (default: the built-in ones).
+    point the clips at them and lip-sync every line (studio.speech.compose_speech, the path the
+    window takes too). `schedule` is resolved with `speech`; `library` is the project's motions
+    (default: the built-in ones). Relations that cannot be kept are added to
+    `speech.warnings`, which the commands print."""
+    from studio.speech.compose_speech import speak_in_place
 
-    Composing without speech laid lines out on estimated lengths; the clips tied to them are
-    moved and resized here so the relations hold (studio.engine.relations_fix). Relations that
-    cannot be kept are added to `speech.warnings`, which the commands print."""
-    from studio.face.lipsync import lipsync_commands
-
-    kept = enforce_relations(project, schedule, library)
-    speech.warnings.extend(kept.problems)
-    if kept.children:
-        kept.do(project)
-        _clear_moved_lines(project, schedule, kept.moved)
-        schedule = resolve(project, timings_of(project, speech))
-    commands, written = audio_commands(project, speech, out)
-    Macro("Attach speech audio", commands).do(project)
-    # Each lip-sync is planned on the project as the previous one left it: it removes keys by
-    # index, and those shift as other lines' keys come and go.
-    for clip_id, synth in speech.results.items():
-        span = schedule.clip_ranges.get(clip_id)
-        if span is not None and synth.timing.phonemes:
-            lipsync_commands(
-                project,
-                clip_id,
-                synth.timing,
-                span.start_s,
-                origin_s=schedule.origin_s,
-                clear_until_s=_next_line_start(project, schedule, clip_id),
-            ).do(project)
-    return Spoken(written, kept)
-
-
-def _next_line_start(project: Project, schedule: Schedule, clip_id: str) -> float:
-    """Where the speaker's next line starts (project seconds), or the end of time: the old
-    keys of a line reach at most that far."""
-    track, _ = project.find_clip(clip_id)
-    start = schedule.clip_ranges[clip_id].start_s
-    later = [
-        r.start_s
-        for c in track.clips
-        if (r := schedule.clip_ranges.get(c.id)) is not None and r.start_s > start + 1e-9
-    ]
-    return min(later, default=float("inf"))
-
-
-def _clear_moved_lines(project: Project, before: Schedule, moved: tuple[str, ...]) -> None:
-    """Removes the viseme keys a moved line leaves where it was: the lip-sync that follows
-    clears only the span each line has now (keys anchored to time ids stay, as there)."""
-    from studio.face.lipsync import viseme_track_of
-
-    for clip_id in moved:
-        span = before.clip_ranges.get(clip_id)
-        if span is None or not isinstance(project.clip(clip_id).content, SpeechContent):
-            continue
-        track, was = viseme_track_of(project, clip_id), span.shifted(before.origin_s)
-        stale = [
-            i
-            for i, key in enumerate(track.keys)
-            if isinstance(key, VisemeKey)
-            and key.time.is_absolute
-            and was.contains(key.time.offset_s)
-        ]
-        Macro("Clear moved lip-sync", [RemoveKey(track.id, i) for i in reversed(stale)]).do(project)
+    spoken = speak_in_place(project, speech, schedule, out, library)
+    speech.warnings.extend(spoken.kept.problems)
+    return Spoken(spoken.written, spoken.kept)
 
 
 def cmd_speak(args: argparse.Namespace) -> int:
@@ -322,11 +274,10 @@ def cmd_speak(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else source
     result, speech, schedule = load_spoken(args.file)
     project = result.project
-    spoken = speak_into(project, out, speech, schedule, result.library)
-    try:
+    with writing(out):  # the WAVs go beside `out`
+        spoken = speak_into(project, out, speech, schedule, result.library)
+    with writing(out):
         eml.write(project, out)
-    except OSError as e:
-        raise UsageError(f"cannot write {out}: {e.strerror}") from None
     for w in speech.warnings:
         print(f"{source}: warning: {w}", file=sys.stderr)
     keys = sum(len(t.keys) for t in project.tracks if t.kind is TrackKind.VISEME)
@@ -347,10 +298,8 @@ def cmd_direct(args: argparse.Namespace) -> int:
     macro = direct(project, schedule)
     macro.do(project)
     out = Path(args.out) if args.out else Path(args.file)
-    try:
+    with writing(out):
         eml.write(project, out)
-    except OSError as e:
-        raise UsageError(f"cannot write {out}: {e.strerror}") from None
     counts = {k: len(project.track(k.value).clips) for k in TrackKind if k.is_scene}
     print(
         f"{out}: directed {counts[TrackKind.CAMERA]} shots, {counts[TrackKind.LIGHT]} light cues,"

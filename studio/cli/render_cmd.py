@@ -1,23 +1,22 @@
 """`studio render`: one preview frame off screen as a PNG, or a video of the whole project
-(an MP4 through ffmpeg where it is installed, else a folder of numbered PNG frames)."""
+(an MP4 through ffmpeg where it is installed, else a folder of numbered PNG frames), its frames
+spread over worker processes on Dask's distributed scheduler (studio.preview.distributed)."""
 
 from __future__ import annotations
 
 import argparse
-import math
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-from numpy.typing import NDArray
-
+from studio.cli.engine_cmds import time_argument
 from studio.core.errors import UsageError
-from studio.preview.camera import CameraView, orbit_camera
 from studio.preview.png import write_png
 from studio.preview.renderer import Renderer, offscreen_renderer
-from studio.preview.scene import Scene, SceneBuilder
+from studio.preview.scene import SceneBuilder
+from studio.preview.video import frame_count, frame_image, free_camera, open_sink
+
+__all__ = ["add_parser", "add_render_options", "cmd_render", "free_camera", "parse_size"]
 
 MAX_SIDE_PX = 8192
 
@@ -36,53 +35,93 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def add_render_options(p: argparse.ArgumentParser) -> None:
+    """The options `studio render` and `studio render-batch` share."""
+    p.add_argument("--size", default="640x480", metavar="WxH")
+    p.add_argument("--camera", choices=("director", "free"), default="director")
+    p.add_argument("--fps", type=float, default=30.0)
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="worker processes of the local cluster (default: one per core; 0: this process)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDR",
+        help="a running Dask scheduler (tcp://HOST:PORT) instead of a local cluster",
+    )
+
+
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "render",
         help="render one preview frame (or a video) off screen",
         description="Draws the 3D preview off screen (EGL, no window): one frame at --time as a"
         " PNG, or with --video the whole project at --fps (an MP4 through ffmpeg, else a folder"
-        " of numbered PNGs beside OUT).",
+        " of numbered PNGs beside OUT), its frames drawn by worker processes on Dask's"
+        " distributed scheduler: a local cluster, or the one at --scheduler.",
     )
     p.add_argument("file", metavar="FILE.eml")
-    p.add_argument("--time", type=float, default=None, metavar="T", help="seconds")
+    p.add_argument("--time", type=time_argument, default=None, metavar="T", help="seconds")
     p.add_argument("-o", dest="out", default=None, metavar="OUT.png")
-    p.add_argument("--size", default="640x480", metavar="WxH")
-    p.add_argument("--camera", choices=("director", "free"), default="director")
     p.add_argument("--video", default=None, metavar="OUT.mp4")
-    p.add_argument("--fps", type=float, default=30.0)
+    add_render_options(p)
     p.set_defaults(run=cmd_render)
 
 
-def free_camera(scene: Scene) -> CameraView:
-    """The free camera's start: orbiting what the scene's camera looks at, from 30° to the
-    right and 15° up, as far away as the scene's camera stands."""
-    eye, target = scene.camera.eye_m, scene.camera.target_m
-    distance = math.dist(eye, target)
-    return orbit_camera(target, math.radians(30.0), math.radians(15.0), distance)
+def check_video_options(args: argparse.Namespace) -> None:
+    if not args.fps > 0:
+        raise UsageError(f"--fps must be positive, not {args.fps}")
+    workers = getattr(args, "workers", None)
+    if workers is not None and workers < 0:
+        raise UsageError(f"--workers must be 0 (this process) or more, not {workers}")
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from studio.formats.spoken import evaluator_for, load_spoken
+    from studio.pipeline.spoken import evaluator_for, load_spoken
 
     if args.video is None and (args.time is None or args.out is None):
         raise UsageError("studio render needs --time T and -o OUT.png (or --video OUT.mp4)")
-    if args.video is not None and not args.fps > 0:
-        raise UsageError(f"--fps must be positive, not {args.fps}")
+    if args.video is not None:
+        check_video_options(args)
     width, height = parse_size(args.size)
-    result, _, schedule = load_spoken(args.file)
-    builder = SceneBuilder(evaluator_for(result, schedule), width / height)
-    renderer = offscreen_renderer(width, height)
     if args.out is not None and args.time is not None:
+        result, _, schedule = load_spoken(args.file)
+        builder = SceneBuilder(evaluator_for(result, schedule), width / height)
+        renderer = offscreen_renderer(width, height)
         out = Path(args.out)
         _check_folder(out)
-        write_png(out, _frame(renderer, builder, float(args.time), args.camera))
+        write_png(out, frame_image(renderer, builder, float(args.time), args.camera))
         print(f"{out}: {width}x{height} frame at {args.time:g} s")
-    if args.video is not None:
-        _video(
-            renderer, builder, Path(args.video), float(args.fps), schedule.duration_s, args.camera
-        )
+    if args.video is None:
+        return 0
+    workers, scheduler = getattr(args, "workers", None), getattr(args, "scheduler", None)
+    if workers == 0 and scheduler is None:
+        result, _, schedule = load_spoken(args.file)
+        builder = SceneBuilder(evaluator_for(result, schedule), width / height)
+        _video(offscreen_renderer(width, height), builder, args, schedule.duration_s)
+    else:
+        render_on_cluster([Path(args.file)], [Path(args.video)], args, (width, height))
     return 0
+
+
+def render_on_cluster(
+    files: list[Path], outs: list[Path], args: argparse.Namespace, size: tuple[int, int]
+) -> None:
+    """Renders each file into its OUT on Dask (a local cluster unless --scheduler)."""
+    from studio.preview.distributed import cluster_client, job_for, render_videos
+
+    ffmpeg = shutil.which("ffmpeg")
+    jobs = []
+    for file, out in zip(files, outs, strict=True):
+        sink = open_sink(ffmpeg, out, *size, float(args.fps))
+        jobs.append((job_for(file, *size, float(args.fps), args.camera, sink.wants_png), sink))
+    with cluster_client(getattr(args, "workers", None), getattr(args, "scheduler", None)) as client:
+        for report in render_videos(client, jobs):
+            print(report, file=sys.stderr if ffmpeg is None else sys.stdout)
 
 
 def _check_folder(out: Path) -> None:
@@ -90,37 +129,15 @@ def _check_folder(out: Path) -> None:
         raise UsageError(f"cannot write {out}: the folder {out.parent} does not exist")
 
 
-def _frame(renderer: Renderer, builder: SceneBuilder, t: float, camera: str) -> NDArray[np.uint8]:
-    scene = builder.at(t)
-    return renderer.render(scene, free_camera(scene) if camera == "free" else None)
-
-
 def _video(
-    renderer: Renderer, builder: SceneBuilder, out: Path, fps: float, duration_s: float, camera: str
+    renderer: Renderer, builder: SceneBuilder, args: argparse.Namespace, duration_s: float
 ) -> None:
-    _check_folder(out)
-    count = max(1, math.ceil(duration_s * fps))
-    ffmpeg = shutil.which("ffmpeg")
-    if ffmpeg is None:
-        folder = out.with_suffix("")
-        folder = folder.with_name(folder.name + "_frames")
-        folder.mkdir(exist_ok=True)
-        for i in range(count):
-            write_png(folder / f"frame_{i + 1:05d}.png", _frame(renderer, builder, i / fps, camera))
-        print(
-            f"{folder}/: {count} PNG frames at {fps:g} fps (no video encoder: ffmpeg is not"
-            f" installed; e.g. ffmpeg -framerate {fps:g} -i {folder}/frame_%05d.png {out})",
-            file=sys.stderr,
-        )
-        return
-    size = f"{renderer.width}x{renderer.height}"
-    command = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
-               "-s", size, "-r", f"{fps:g}", "-i", "-", "-pix_fmt", "yuv420p", str(out)]  # fmt: skip
-    with subprocess.Popen(command, stdin=subprocess.PIPE) as encoder:
-        assert encoder.stdin is not None
-        for i in range(count):
-            encoder.stdin.write(_frame(renderer, builder, i / fps, camera).tobytes())
-        encoder.stdin.close()
-        if encoder.wait() != 0:
-            raise UsageError(f"ffmpeg could not write {out} (exit {encoder.returncode})")
-    print(f"{out}: {count} frames at {fps:g} fps, {size}")
+    """The one-process render: every frame drawn here, in order."""
+    from studio.preview.png import encode_png
+
+    fps = float(args.fps)
+    sink = open_sink(shutil.which("ffmpeg"), Path(args.video), renderer.width, renderer.height, fps)
+    for i in range(frame_count(duration_s, fps)):
+        image = frame_image(renderer, builder, i / fps, args.camera)
+        sink.add(encode_png(image) if sink.wants_png else image.tobytes())
+    print(sink.close(), file=sys.stdout if not sink.wants_png else sys.stderr)

@@ -67,5 +67,15 @@ class UsageError(StudioError):
     """A command used in a way it cannot be (no file place to name)."""
 
 
+class WriteError(StudioError):
+    """A file the studio could not write (read-only folder, full disk, no such folder): the
+    message is `cannot write PATH: reason`, and the file that was there is untouched."""
+
+    def __init__(self, path: str, reason: str) -> None:
+        super().__init__(f"cannot write {path}: {reason}")
+        self.path = path
+        self.reason = reason
+
+
 def errors_only(problems: Iterable[Problem]) -> list[Problem]:
     return [p for p in problems if p.severity is Severity.ERROR]

@@ -53,7 +53,9 @@ class TimeSyntaxError(ValueError):
     """A time value that is not a SMIL clock value or time reference; `offset` is where."""
 
     def __init__(self, text: str, reason: str, offset: int = 0) -> None:
-        super().__init__(f"bad time value {text!r}: {reason}")
+        # A hostile value may be thousands of characters long: the message shows its ends.
+        shown = text if len(text) <= 40 else f"{text[:24]}…{text[-8:]}"
+        super().__init__(f"bad time value {shown!r}: {reason}")
         self.text = text
         self.reason = reason
         self.offset = offset
@@ -70,15 +72,34 @@ _PARTIAL_CLOCK_RE = re.compile(r"^([0-5]?\d):([0-5]\d(?:\.\d+)?)$")
 _UNIT_S = {"h": 3600.0, "min": 60.0, "s": 1.0, "ms": 0.001, None: 1.0}
 
 
+MAX_CLOCK_VALUE_S = 1_000_000.0
+"""The longest clock value read (about 11.5 days): longer is a typo or a hostile file, and every
+sum of such times stays finite and exact to the tolerance."""
+
+
+def _bounded(text: str, seconds: float) -> float:
+    # float() turns 400 nines into inf without complaint; refuse it here, where the text is known.
+    if not math.isfinite(seconds) or seconds > MAX_CLOCK_VALUE_S:
+        raise TimeSyntaxError(
+            text, f"over the longest time the studio takes ({format_number(MAX_CLOCK_VALUE_S)} s)"
+        )
+    return seconds
+
+
 def parse_clock_value(text: str) -> float:
-    """Seconds of an unsigned SMIL clock value: `1.5`, `1.5s`, `300ms`, `2min`, `1h`, `01:02.5`."""
+    """Seconds of an unsigned SMIL clock value: `1.5`, `1.5s`, `300ms`, `2min`, `1h`, `01:02.5`.
+
+    At most MAX_CLOCK_VALUE_S; anything longer (or too long to be a number) is a TimeSyntaxError.
+    """
     t = text.strip()
     m = _TIMECOUNT_RE.match(t)
     if m:
-        return float(m.group(1)) * _UNIT_S[m.group(2)]
+        return _bounded(text, float(m.group(1)) * _UNIT_S[m.group(2)])
     m = _FULL_CLOCK_RE.match(t)
     if m:
-        return int(m.group(1)) * 3600.0 + int(m.group(2)) * 60.0 + float(m.group(3))
+        # float, not int: int() refuses more than 4,300 digits with a ValueError.
+        hours = float(m.group(1))
+        return _bounded(text, hours * 3600.0 + int(m.group(2)) * 60.0 + float(m.group(3)))
     m = _PARTIAL_CLOCK_RE.match(t)
     if m:
         return int(m.group(1)) * 60.0 + float(m.group(2))
