@@ -22,7 +22,18 @@ import sys
 import time
 from typing import Any
 
-MODULES = ("engine", "speech", "director", "composer", "story", "exports", "preview", "timeline")
+MODULES = (
+    "engine",
+    "speech",
+    "director",
+    "composer",
+    "story",
+    "exports",
+    "preview",
+    "render",
+    "timeline",
+    "voice",
+)
 TIMEOUT_S = 600
 NUMBER = re.compile(r"(-?\d+(?:\.\d+)?)\s*(ms|s|fps|x|%)?")
 

@@ -6,6 +6,9 @@ the same run, a plain per-joint, per-frame Python implementation of the same eva
 1. One frame of three LOA2 characters with four overlapping clips each (goal: < 1 ms median).
 2. Sampling a 60 s clip at 60 fps for an LOA2 skeleton (goal: < 50 ms), also with forward
    kinematics.
+3. One frame of 1, 3, 10, 30 and 100 LOA2 characters with four clips each, batched across the
+   cast (`Evaluator.poses`, issue 19; goals: 30 in <= 1.5 ms, 100 in <= 4 ms, >= 7x the plain
+   Python loop) against the per-character evaluation and the plain loop, same run.
 """
 
 from __future__ import annotations
@@ -129,6 +132,26 @@ def _baseline_fk(skeleton: Skeleton, rotations: np.ndarray) -> None:
             world.append(local if parent < 0 else quat.multiply(world[parent], local))
 
 
+CAST_SIZES = (1, 3, 10, 30, 100)
+
+
+def _cast_frames(t: float) -> dict[str, dict[str, float]]:
+    """One frame of casts of growing size: batched, per character, and the plain loop."""
+    rows = {}
+    for size in CAST_SIZES:
+        ev = Evaluator(_project(size), LIBRARY)
+        batched_ms = median_ms(lambda ev=ev: ev.poses(t), 200)
+        each_ms = median_ms(lambda ev=ev: [ev.pose(c, t) for c in ev.plans], 20 if size < 30 else 5)
+        loop_ms = median_ms(lambda ev=ev: _baseline_frame(ev, t), 10 if size < 30 else 3)
+        rows[str(size)] = {
+            "batched_ms": round(batched_ms, 3),
+            "per_character_ms": round(each_ms, 3),
+            "baseline_python_loop_ms": round(loop_ms, 3),
+            "speedup_vs_loop": round(loop_ms / batched_ms, 1),
+        }
+    return rows
+
+
 def main() -> None:
     ev = Evaluator(_project(), LIBRARY)
     t = 12.345
@@ -174,7 +197,14 @@ def main() -> None:
         "sample_baseline_python_loop_with_fk_ms": round(minute_base_ms, 1),
         "sample_baseline_note": "the Python loop is timed on 120 frames and scaled to 3600",
         "sample_speedup_with_fk": round(minute_base_ms / minute_fk_ms, 1),
-        "goals": {"frame_ms": 1.0, "sample_ms": 50.0},
+        "cast_frame_4_clips_each": _cast_frames(t),
+        "goals": {
+            "frame_ms": 1.0,
+            "sample_ms": 50.0,
+            "cast_30_frame_ms": 1.5,
+            "cast_100_frame_ms": 4.0,
+            "cast_speedup_vs_loop": 7.0,
+        },
     }
     print(json.dumps(report, indent=2))
 

@@ -10,7 +10,18 @@ import sys
 
 import pytest
 
-MODULES = ["engine", "speech", "director", "composer", "story", "exports", "preview", "timeline"]
+MODULES = [
+    "engine",
+    "speech",
+    "director",
+    "composer",
+    "story",
+    "exports",
+    "preview",
+    "render",
+    "timeline",
+    "voice",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

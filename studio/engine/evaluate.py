@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,6 +39,9 @@ from studio.engine.registration import registration_row
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project
 from studio.model.schedule import Schedule, resolve
+
+if TYPE_CHECKING:
+    from studio.engine.cast import CastEvaluator
 
 Float = NDArray[np.float64]
 BLEND_S = 0.2
@@ -318,6 +322,16 @@ class Evaluator:
             c.id: _compile(project, self.library, self.schedule, c, procedural)
             for c in project.characters
         }
+        self._cast: CastEvaluator | None = None
+
+    def poses(self, times: Float | float) -> dict[str, PoseFrames]:
+        """Every character's pose at each of `times`, batched across the cast (array
+        operations over all characters' clips and joints at once): what `pose` gives each."""
+        if self._cast is None:
+            from studio.engine.cast import CastEvaluator  # it compiles this module's plans
+
+            self._cast = CastEvaluator(self)
+        return self._cast.poses(times)
 
     def pose(self, character_id: str, times: Float | float) -> PoseFrames:
         """The character's pose at each of `times` (seconds, project time)."""
@@ -455,6 +469,5 @@ def _fold(active: list[ClipPlan], t: Float, joints: int) -> Float:
 def evaluate(
     project: Project, t: float, library: MotionLibrary | None = None
 ) -> dict[str, PoseFrames]:
-    """Every character's pose at time `t` (one frame each)."""
-    ev = Evaluator(project, library)
-    return {cid: ev.pose(cid, t) for cid in ev.plans}
+    """Every character's pose at time `t` (one frame each), batched across the cast."""
+    return Evaluator(project, library).poses(t)

@@ -64,3 +64,35 @@ def turned_at_rad(turns: Sequence[Turn], t: float) -> float:
 def yaw(angle_rad: Float | float) -> Float:
     """Rotations about +Y by `angle_rad` (..., 4)."""
     return quat.from_axis_angle(UP, angle_rad)
+
+
+@dataclass(frozen=True)
+class CastTurns:
+    """Every character's turns as flat arrays (U,), for evaluating a whole cast at once:
+    turn u belongs to character `character[u]`, in each character's own order."""
+
+    start_s: Float
+    end_s: Float
+    turn_rad: Float
+    character: NDArray[np.int64]
+
+    @staticmethod
+    def of(turns_per_character: Sequence[Sequence[Turn]]) -> CastTurns:
+        flat = [(c, turn) for c, turns in enumerate(turns_per_character) for turn in turns]
+        return CastTurns(
+            np.array([turn.start_s for _, turn in flat], np.float64),
+            np.array([turn.end_s for _, turn in flat], np.float64),
+            np.array([turn.turn_rad for _, turn in flat], np.float64),
+            np.array([c for c, _ in flat], np.int64),
+        )
+
+    def done_rad(self, t: Float) -> Float:
+        """The part of each turn done by times `t` (U, F), radians, as `Turn.done` gives it
+        (a turn of no length is done at once at its start)."""
+        span = (self.end_s - self.start_s)[:, None]
+        tt = t[None, :]
+        x = np.clip((tt - self.start_s[:, None]) / np.where(span > 0, span, 1.0), 0.0, 1.0)
+        eased = self.turn_rad[:, None] * (x * x * (3.0 - 2.0 * x))
+        step = np.where(tt >= self.start_s[:, None], self.turn_rad[:, None], 0.0)
+        done: Float = np.where(span > 0, eased, step)
+        return done

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from studio.director.cinematography import shot_camera
 from studio.director.lighting import three_point_positions
 from studio.engine import quaternion as quat
-from studio.engine.evaluate import Evaluator
+from studio.engine.evaluate import Evaluator, PoseFrames
 from studio.engine.humanoid import Skeleton
 from studio.engine.prop_motion import prop_transforms
 from studio.engine.sites import body_sites
@@ -128,6 +128,37 @@ def forward_kinematics(
     return rot, pos
 
 
+def cast_kinematics(
+    skeletons: list[Skeleton], local_rotations: Float, root_translations: Float
+) -> tuple[Float, Float]:
+    """`forward_kinematics` of C figures of one joint tree at once (sizes may differ): world
+    rotation matrices (C, J, 3, 3) and joint centres (C, J, 3) from local rotations (C, J, 4)
+    and root translations (C, 3)."""
+    tree = skeletons[0]
+    centers = np.stack([sk.centers for sk in skeletons])
+    local = quat.to_matrix(local_rotations)
+    offsets = centers - centers[:, np.maximum(tree.parents, 0)]
+    rot = np.empty_like(local)
+    pos = np.empty(centers.shape)
+    rot[:, 0] = local[:, 0]
+    pos[:, 0] = centers[:, 0] + root_translations
+    for level in _levels(tree)[1:]:
+        parent = tree.parents[level]
+        rot[:, level] = rot[:, parent] @ local[:, level]
+        pos[:, level] = pos[:, parent] + np.einsum(
+            "cjab,cjb->cja", rot[:, parent], offsets[:, level]
+        )
+    return rot, pos
+
+
+def _same_build(poses: Mapping[str, PoseFrames]) -> list[list[str]]:
+    """The characters grouped by joint tree (their parents), in cast order."""
+    groups: dict[bytes, list[str]] = {}
+    for cid, pose in poses.items():
+        groups.setdefault(pose.skeleton.parents.tobytes(), []).append(cid)
+    return list(groups.values())
+
+
 def _levels(skeleton: Skeleton) -> list[NDArray[np.int64]]:
     found = _LEVELS.get(id(skeleton))
     if found is None or found[0] is not skeleton:
@@ -160,16 +191,25 @@ class SceneBuilder:
         self._turns: dict[float, FramingTurn] = {}
 
     def characters(self, t: float) -> tuple[CharacterFrame, ...]:
-        frames = []
-        viseme_set = self.project.settings.viseme_set
-        for index, cid in enumerate(self.ev.plans):
-            pose = self.ev.pose(cid, t)
-            rot, pos = forward_kinematics(
-                pose.skeleton, pose.rotations[0], pose.root_translation[0]
+        """Every character posed at `t`: one batched evaluation of the whole cast
+        (studio.engine.cast), then forward kinematics for all figures of one build at once."""
+        poses = self.ev.poses(t)
+        ids = list(poses)
+        posed: dict[str, tuple[Float, Float]] = {}
+        for group in _same_build(poses):
+            rot, pos = cast_kinematics(
+                [poses[c].skeleton for c in group],
+                np.stack([poses[c].rotations[0] for c in group]),
+                np.stack([poses[c].root_translation[0] for c in group]),
             )
+            posed.update((c, (rot[k], pos[k])) for k, c in enumerate(group))
+        viseme_set = self.project.settings.viseme_set
+        frames = []
+        for index, cid in enumerate(ids):
             face = self.ev.face(cid, t)
             params = face_parameters(face["viseme"], face["expression"], viseme_set)
-            frames.append(CharacterFrame(cid, pose.skeleton, rot, pos, params, index))
+            rot, pos = posed[cid]
+            frames.append(CharacterFrame(cid, poses[cid].skeleton, rot, pos, params, index))
         return tuple(frames)
 
     def props(self, t: float) -> tuple[PropFrame, ...]:
