@@ -128,7 +128,8 @@ class _Timeline:
         self.t = end
 
 
-def _marks(plan: SpeechLayout, words: list[TimedUnit], duration_s: float) -> dict[str, float]:
+def marker_times(plan: SpeechLayout, words: list[TimedUnit], duration_s: float) -> dict[str, float]:
+    """Each `tm` marker's time: the start (or end) of its word, 0 or the end past the words."""
     marks: dict[str, float] = {}
     for m in plan.markers:
         if 0 <= m.word < len(words):
@@ -155,7 +156,7 @@ def estimate_timing(markup: Markup, rate_wpm: int = REFERENCE_RATE_WPM) -> Speec
     return SpeechTiming(
         words=tuple(words),
         phonemes=tuple(line.phonemes),
-        marks=_marks(plan, words, duration),
+        marks=marker_times(plan, words, duration),
         duration_s=duration,
         audio=None,
         estimated=True,

@@ -5,7 +5,8 @@
 worker thread;
 `timings_of` gives the SpeechTimings the schedule resolves word markers with; `audio_commands`
 writes each clip's WAV into the project's assets folder and returns the edits that point the
-clips at them.
+clips at them. Recorded lines (studio.speech.recorded) are never synthesised: their results
+carry the take's alignment and no samples, so their own WAV stays as it is.
 """
 
 from __future__ import annotations
@@ -15,6 +16,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
+import numpy as np
+import numpy.typing as npt
+
 from studio.core.atomic import atomic_write_bytes
 from studio.edit.base import Command
 from studio.edit.clips import SetContentField
@@ -22,6 +26,7 @@ from studio.model.content import SpeechContent
 from studio.model.markup import Markup, layout
 from studio.model.project import Character, Project
 from studio.model.speech_timing import SpeechTiming
+from studio.speech.recorded import recorded_timing
 from studio.speech.synthesis import (
     SpeechCache,
     SynthResult,
@@ -30,6 +35,8 @@ from studio.speech.synthesis import (
     synthesize_markup,
     write_wav,
 )
+
+_NO_SAMPLES: npt.NDArray[np.int16] = np.zeros(0, dtype=np.int16)
 
 
 def voice_of(character: Character) -> VoiceSettings:
@@ -60,15 +67,33 @@ class SpeechLine:
 
 
 def speech_lines(project: Project) -> dict[str, SpeechLine]:
-    """Every speech clip's line, by clip id, in cast and track order."""
+    """Every synthesised speech clip's line, by clip id, in cast and track order (recorded
+    lines, studio.speech.recorded, are not for the synthesiser)."""
     lines = {}
     for character in project.characters:
         settings = voice_of(character)
         for track in project.tracks_of(character.id):
             for clip in track.clips:
-                if isinstance(clip.content, SpeechContent):
+                if (
+                    isinstance(clip.content, SpeechContent)
+                    and recorded_timing(project, clip) is None
+                ):
                     lines[clip.id] = SpeechLine(clip.content.markup, settings)
     return lines
+
+
+def recorded_results(project: Project) -> tuple[dict[str, SynthResult], list[str]]:
+    """The recorded lines' timings as results with no samples (their WAV is the take, which
+    `audio_commands` leaves alone), by clip id, and warnings about them."""
+    results: dict[str, SynthResult] = {}
+    warnings: list[str] = []
+    for _, clip in project.clips():
+        found = recorded_timing(project, clip)
+        if found is not None:
+            timing, notes = found
+            results[clip.id] = SynthResult(timing, _NO_SAMPLES, 0, ())
+            warnings.extend(notes)
+    return results, warnings
 
 
 def speak_project(
@@ -79,6 +104,7 @@ def speak_project(
     With `cached_only`, lines that would need the engine are not spoken but listed in
     `pending` (speak them with `speak_lines`, elsewhere, then ask again)."""
     out = ProjectSpeech()
+    recorded, out.warnings = recorded_results(project)
     store: SpeechCache | Literal["default"] = cache or "default"
     for clip_id, line in speech_lines(project).items():
         if cached_only:
@@ -90,6 +116,11 @@ def speak_project(
             result = synthesize_markup(line.markup, line.settings, cache=store)
         out.results[clip_id] = result
         out.warnings.extend(f"{clip_id}: {w}" for w in result.warnings)
+    # In clip order, as before: the exports and lip-sync walk `results` in order.
+    if recorded:
+        merged = {**out.results, **recorded}
+        order = [clip.id for _, clip in project.clips()]
+        out.results = {cid: merged[cid] for cid in order if cid in merged}
     out.warnings = list(dict.fromkeys(out.warnings))
     return out
 
