@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from studio.engine import quaternion as quat
 from studio.engine.cast_plan import CastLayout, ClipArrays, compile_cast, fold_layout
-from studio.engine.evaluate import Evaluator, PoseFrames
+from studio.engine.clip_plan import CharacterPlan, PoseFrames, nlerp
 from studio.engine.heading import yaw
 
 Float = NDArray[np.float64]
@@ -44,11 +44,10 @@ class CastPoses:
 class CastEvaluator:
     """The batched evaluation of one project state (rebuild it with its Evaluator)."""
 
-    def __init__(self, evaluator: Evaluator) -> None:
-        self.ev = evaluator
-        self.ids = tuple(evaluator.plans)
-        self.skeletons = tuple(evaluator.plans[c].skeleton for c in self.ids)
-        self.arrays: ClipArrays = compile_cast([evaluator.plans[c] for c in self.ids])
+    def __init__(self, plans: dict[str, CharacterPlan]) -> None:
+        self.ids = tuple(plans)
+        self.skeletons = tuple(plans[c].skeleton for c in self.ids)
+        self.arrays: ClipArrays = compile_cast([plans[c] for c in self.ids])
         self._layouts: dict[bytes, CastLayout] = {}
 
     def poses(self, times: Float | float) -> dict[str, PoseFrames]:
@@ -158,7 +157,7 @@ class CastEvaluator:
         w = np.concatenate([weight[clips], np.zeros((1, frames))])
         result = quat.identity((len(layout.slots), frames))
         for step in layout.order:
-            result = _nlerp(result, q[step], w[step])
+            result = nlerp(result, q[step], w[step])
         result *= np.where(result[..., 3:] < 0, -1.0, 1.0)
         out = quat.identity((frames, a.slots))
         out[:, layout.slots] = result.transpose(1, 0, 2)
@@ -191,12 +190,3 @@ class CastEvaluator:
         offset *= (t[None, :] >= a.start_s[tr.clip][:, None])[..., None]
         np.add.at(out, tr.character, offset)
         return out
-
-
-def _nlerp(a: Float, b: Float, w: Float) -> Float:
-    """Normalised lerp from `a` towards `b` by `w` (..., 4), as the per-character fold does."""
-    dot = np.einsum("...i,...i->...", a, b)
-    b = np.where((dot < 0)[..., None], -b, b)
-    out = a + (b - a) * w[..., None]
-    norm: Float = np.sqrt(np.einsum("...i,...i->...", out, out))[..., None]
-    return out / norm

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.engine.evaluate import CharacterPlan, ClipPlan
+from studio.engine.clip_plan import CharacterPlan, ClipPlan
 from studio.engine.heading import CastTurns, yaw
 from studio.engine.motion import LoopMode, Motion, Posture
 

@@ -23,18 +23,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from studio.engine import quaternion as quat
+from studio.engine.clip_plan import (
+    CharacterPlan,
+    ClipPlan,
+    Layout,
+    PoseFrames,
+    nlerp,
+)
 from studio.engine.face_keys import face_weights
 from studio.engine.heading import Turn, turned_at_rad, turned_rad, yaw
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary, builtin_library
-from studio.engine.motion import LoopMode, Motion, Posture
+from studio.engine.motion import Motion, Posture
 from studio.engine.registration import registration_row
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project
@@ -51,138 +58,6 @@ HOLD_GAP_S = 1.0
 next one starts, and cross-fades into it (gesture keys in a phrase, walk then run)."""
 LEG_JOINTS = frozenset({"l_hip", "r_hip", "l_knee", "r_knee"})
 """A clip holding one of these at 2 ends a held posture (the legs are needed to get up)."""
-
-
-def _smooth1(x: float) -> float:
-    x = 0.0 if x < 0.0 else 1.0 if x > 1.0 else x
-    return x * x * (3.0 - 2.0 * x)
-
-
-def _smoothstep(x: Float) -> Float:
-    x = np.clip(x, 0.0, 1.0)
-    return x * x * (3.0 - 2.0 * x)
-
-
-@dataclass(frozen=True)
-class ClipPlan:
-    """One body clip, compiled for a skeleton: where it plays and what it drives."""
-
-    clip_id: str
-    motion: Motion
-    start_s: float
-    pass_s: float
-    loops: int
-    speed: float
-    weight: float
-    columns: NDArray[np.int64]  # skeleton joints driven, one per motion column kept
-    motion_columns: NDArray[np.int64]
-    rank: Float  # (J,) rank per skeleton joint; -inf where unused
-    blend_s: float
-    hold_s: float | None  # a successor starts this long after the end: hold, then cross-fade
-    travel_turn_rad: float = 0.0  # the turns done before the clip starts: it travels that way
-
-    @property
-    def end_s(self) -> float:
-        return self.start_s + self.pass_s * self.loops
-
-    @property
-    def active_until_s(self) -> float:
-        """When the clip's influence is gone: after its end, its hold and its ease-out
-        (never, for a posture held to the end of the project)."""
-        return self.end_s + (self.hold_s or 0.0) + self.blend_s
-
-    def moving_spans(self) -> list[tuple[float, float]]:
-        """The spans in which the clip's contribution changes; during a hold it is still."""
-        if self.hold_s is None:
-            return [(self.start_s, self.active_until_s)]
-        spans = [(self.start_s, self.end_s)]
-        if math.isfinite(self.hold_s):
-            spans.append((self.end_s + self.hold_s, self.active_until_s))
-        return spans
-
-    def motion_time(self, t: Float) -> tuple[Float, Float]:
-        """(time into the motion, completed passes) at project times `t`."""
-        u = np.clip(t - self.start_s, 0.0, self.pass_s * self.loops)
-        k = np.minimum(np.floor(u / self.pass_s), self.loops - 1) if self.pass_s > 0 else 0 * u
-        within = u - k * self.pass_s
-        return np.minimum(within * self.speed, self.motion.duration_s), k
-
-    def motion_time_at(self, t: float) -> tuple[float, int]:
-        """`motion_time` for one time, in plain floats (the one-frame path)."""
-        u = min(max(t - self.start_s, 0.0), self.pass_s * self.loops)
-        k = min(int(u // self.pass_s), self.loops - 1) if self.pass_s > 0 else 0
-        return min((u - k * self.pass_s) * self.speed, self.motion.duration_s), k
-
-    def influence_at(self, t: float) -> float:
-        ease_in = _smooth1((t - self.start_s) / self.blend_s)
-        if self.hold_s is not None:
-            ease_out = 1.0 - _smooth1((t - self.end_s - self.hold_s) / self.blend_s)
-        else:
-            ease_out = _smooth1((self.end_s - t) / self.blend_s)
-        return self.weight * ease_in * ease_out
-
-    def influence(self, t: Float) -> Float:
-        """Weight (F,) of the clip at times `t`: eased in at its start, out at its end."""
-        ease_in = _smoothstep((t - self.start_s) / self.blend_s)
-        if self.hold_s is not None:
-            ease_out = 1.0 - _smoothstep((t - self.end_s - self.hold_s) / self.blend_s)
-        else:
-            ease_out = _smoothstep((self.end_s - t) / self.blend_s)
-        return self.weight * ease_in * ease_out
-
-    def root_offset(self, t: Float) -> Float:
-        """Root translation (F, 3) this clip adds: travel since its start, its own bob."""
-        out = np.zeros((len(t), 3))
-        started = t >= self.start_s
-        if self.motion.translation is None or not started.any():
-            return out
-        mt, k = self.motion_time(t[started])
-        table = self.motion.table
-        first = table.sample_translation(np.zeros(1))[0]
-        if self.motion.starts_in is not Posture.STANDING:
-            first = first * np.array([1.0, 0.0, 1.0])  # it starts low: its height as keyed
-        offset = table.sample_translation(mt) - first
-        if self.motion.loop is LoopMode.CYCLE:
-            offset = offset + k[:, None] * self.motion.advance_m
-        out[started] = offset
-        return out
-
-
-@dataclass
-class CharacterPlan:
-    character: Character
-    skeleton: Skeleton
-    clips: list[ClipPlan]
-    heading: Float = field(default_factory=lambda: quat.identity())
-    layouts: dict[tuple[str, ...], Layout] = field(default_factory=dict)
-    turns: tuple[Turn, ...] = ()
-
-    @property
-    def heading_rad(self) -> float:
-        """The heading the character is placed with (before any turn)."""
-        return math.radians(self.character.heading_deg)
-
-    def facing(self, t: Float) -> Float:
-        """The figure's heading (F, 4) about +Y at times `t`: placement plus turns done."""
-        if not self.turns:
-            return self.heading
-        return yaw(self.heading_rad + turned_rad(self.turns, t))
-
-    def facing_at(self, t: float) -> Float:
-        """`facing` at one time (4,)."""
-        if not self.turns:
-            return self.heading
-        return yaw(self.heading_rad + turned_at_rad(self.turns, t))
-
-
-@dataclass(frozen=True)
-class PoseFrames:
-    """A character's pose at F times: local joint rotations (F, J, 4), root translation (F, 3)
-    in world metres (character placement included), and the root's world rotation (F, 4)."""
-
-    skeleton: Skeleton
-    rotations: Float
-    root_translation: Float
 
 
 def _successor(
@@ -328,9 +203,9 @@ class Evaluator:
         """Every character's pose at each of `times`, batched across the cast (array
         operations over all characters' clips and joints at once): what `pose` gives each."""
         if self._cast is None:
-            from studio.engine.cast import CastEvaluator  # it compiles this module's plans
+            from studio.engine.cast import CastEvaluator  # batches this evaluator's plans
 
-            self._cast = CastEvaluator(self)
+            self._cast = CastEvaluator(self.plans)
         return self._cast.poses(times)
 
     def pose(self, character_id: str, times: Float | float) -> PoseFrames:
@@ -383,7 +258,7 @@ class Evaluator:
             result = quat.identity((len(used),))
             for k in range(len(active)):
                 wk = np.where(unused[k], 0.0, w[order[k], idx])
-                result = _nlerp(result, q[order[k], idx], wk)
+                result = nlerp(result, q[order[k], idx], wk)
             result *= np.where(result[..., 3:] < 0, -1.0, 1.0)
             rotations[0, used] = result
         travel = np.zeros(3)
@@ -398,9 +273,6 @@ class Evaluator:
 
     def face(self, character_id: str, t: float) -> dict[str, dict[str, float]]:
         return face_weights(self.project, self.schedule, character_id, t)
-
-
-Layout = tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.int64], NDArray[np.bool_]]
 
 
 def _along_start_heading(p: ClipPlan, offset: Float) -> Float:
@@ -427,15 +299,6 @@ def _layout(plan: CharacterPlan, active: tuple[ClipPlan, ...]) -> Layout:
     return found
 
 
-def _nlerp(a: Float, b: Float, w: Float) -> Float:
-    """Normalised lerp from `a` towards `b` by `w` (exact at 0 and 1; blends are short)."""
-    dot = np.einsum("...i,...i->...", a, b)
-    b = np.where((dot < 0)[..., None], -b, b)
-    out = a + (b - a) * w[..., None]
-    norm: Float = np.sqrt(np.einsum("...i,...i->...", out, out))[..., None]
-    return out / norm
-
-
 def _fold(active: list[ClipPlan], t: Float, joints: int) -> Float:
     """Blend the clips' rotations per joint from the lowest rank to the highest."""
     used = np.unique(np.concatenate([p.columns for p in active]))
@@ -458,7 +321,7 @@ def _fold(active: list[ClipPlan], t: Float, joints: int) -> Float:
     result = quat.identity((n, frames))
     for k in range(count):
         wk = np.where(unused[k][:, None], 0.0, w[order[k], idx])
-        result = _nlerp(result, q[order[k], idx], wk)
+        result = nlerp(result, q[order[k], idx], wk)
     # One sign per rotation (w >= 0), so equal poses compare equal.
     result *= np.where(result[..., 3:] < 0, -1.0, 1.0)
     out = quat.identity((frames, joints))

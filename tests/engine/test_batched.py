@@ -100,14 +100,14 @@ def _edges(ev: Evaluator) -> list[float]:
 
 def test_a_mixed_cast_agrees_at_every_edge_and_between() -> None:
     ev = Evaluator(_mixed_cast(), LIB)
-    cast = CastEvaluator(ev)
+    cast = CastEvaluator(ev.plans)
     _agree_at(ev, cast, _edges(ev) + list(np.arange(-0.5, 10.0, 0.13)))
     _agree_over(ev, cast, np.arange(-0.5, 10.0, 1 / 60))
 
 
 def test_the_mixed_cast_really_moves_turns_and_sits() -> None:
     """Guards the comparison above against a scene where nothing happens."""
-    poses = CastEvaluator(Evaluator(_mixed_cast(), LIB)).poses(np.array([0.0, 4.0]))
+    poses = CastEvaluator(Evaluator(_mixed_cast(), LIB).plans).poses(np.array([0.0, 4.0]))
     anna = poses["anna"].root_translation
     assert np.linalg.norm(anna[1] - anna[0]) > 1.0  # she walked
     tom = poses["tom"]
@@ -118,7 +118,7 @@ def test_the_mixed_cast_really_moves_turns_and_sits() -> None:
 def test_many_times_are_evaluated_in_chunks_without_seams() -> None:
     ev = Evaluator(_mixed_cast(), LIB)
     times = np.linspace(0.0, 9.0, 2 * CHUNK_FRAMES + 7)
-    _agree_over(ev, CastEvaluator(ev), times)
+    _agree_over(ev, CastEvaluator(ev.plans), times)
 
 
 @pytest.mark.parametrize("story", STORIES, ids=[s.name for s in STORIES])
@@ -127,7 +127,7 @@ def test_composed_stories_agree(story) -> None:  # type: ignore[no-untyped-def]
     compose(story.text, project).macro.do(project)
     schedule = resolve(project)
     ev = Evaluator(project, LIB, schedule, procedural=GesturePlayer(project, schedule))
-    cast = CastEvaluator(ev)
+    cast = CastEvaluator(ev.plans)
     end_s = schedule.duration_s + 1.0
     _agree_at(ev, cast, list(np.arange(0.0, end_s, 0.37)))
     _agree_over(ev, cast, np.arange(0.0, end_s, 1 / 30))
@@ -137,7 +137,7 @@ def test_composed_stories_agree(story) -> None:  # type: ignore[no-untyped-def]
 def test_example_projects_agree_gesture_keys_included(name: str) -> None:
     result, _, schedule = load_spoken(EXAMPLES / f"{name}.eml")
     ev = evaluator_for(result, schedule)
-    cast = CastEvaluator(ev)
+    cast = CastEvaluator(ev.plans)
     end_s = schedule.duration_s + 0.5
     _agree_at(ev, cast, list(np.arange(0.0, end_s, 0.1)))
     _agree_over(ev, cast, np.arange(0.0, end_s, 1 / 30))
@@ -159,8 +159,8 @@ def test_evaluate_and_the_preview_use_the_batched_poses() -> None:
 
 
 def test_an_empty_project_and_a_cast_without_clips() -> None:
-    assert CastEvaluator(Evaluator(Project(), LIB)).poses(1.0) == {}
+    assert CastEvaluator(Evaluator(Project(), LIB).plans).poses(1.0) == {}
     p = Project()
     p.insert_character(0, Character("solo", "Solo", 2, heading_deg=45.0), character_tracks("solo"))
     ev = Evaluator(p, LIB)
-    _agree_at(ev, CastEvaluator(ev), [0.0, 1.0])
+    _agree_at(ev, CastEvaluator(ev.plans), [0.0, 1.0])
