@@ -104,9 +104,10 @@ def screenshot(world: Path, t: float, out: Path) -> np.ndarray:
 
 
 def figure_box(image: np.ndarray) -> tuple[int, int, int, int]:
-    """(left, top, right, bottom) of the pixels that are not the export's plain sky."""
-    sky = np.round(np.array(SKY_COLOR) * 255)
-    ys, xs = np.nonzero(np.abs(image - sky).sum(axis=-1) > 24)
+    """(left, top, right, bottom) of the pixels that are not the export's sky or floor."""
+    from tests.test_viewer_compare import background  # it reads PNGs with this module
+
+    ys, xs = np.nonzero(~background(image))
     return int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max())
 
 

@@ -1,7 +1,7 @@
 """The environment director: points of interest, emotions, camera, lights, music."""
 
 from studio.director.director import DirectorPlan, Shot, direct, plan
-from studio.director.emotion import EmotionKey, EmotionTimeline
+from studio.director.emotion import EmotionTimeline, TimedEmotion
 from studio.director.rules import DirectorRules, rules_for
 from studio.model.kinds import Emotion
 
@@ -9,9 +9,9 @@ __all__ = [
     "DirectorPlan",
     "DirectorRules",
     "Emotion",
-    "EmotionKey",
     "EmotionTimeline",
     "Shot",
+    "TimedEmotion",
     "direct",
     "plan",
     "rules_for",

@@ -35,8 +35,8 @@ from numpy.typing import NDArray
 
 from studio.core.time import TimeExpr
 from studio.director.emotion import (
-    EmotionKey,
     EmotionTimeline,
+    TimedEmotion,
     emotion_at,
     project_emotion_keys,
     strongest,
@@ -318,7 +318,7 @@ def plan(
     schedule: Schedule,
     rules: DirectorRules | Mapping[str, Any] | None = None,
     library: MusicLibrary | None = None,
-    extra_keys: Iterable[EmotionKey] = (),
+    extra_keys: Iterable[TimedEmotion] = (),
 ) -> DirectorPlan:
     """What the director would put on the scene tracks (nothing is changed)."""
     r = rules if isinstance(rules, DirectorRules) else rules_for(project, rules)
@@ -365,7 +365,7 @@ def direct(
     schedule: Schedule,
     rules: DirectorRules | Mapping[str, Any] | None = None,
     library: MusicLibrary | None = None,
-    extra_keys: Iterable[EmotionKey] = (),
+    extra_keys: Iterable[TimedEmotion] = (),
 ) -> Macro:
     """One edit that replaces the scene tracks' clips (all but the kept ones) with the plan's.
 

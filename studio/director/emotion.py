@@ -7,8 +7,8 @@ by taking the larger intensity per emotion:
 1. What the face shows: a character's expression keys (studio.engine.face_keys' curves: 0
    before the first key, step/linear/smooth between keys, the last value held), read through
    `FACE_EMOTIONS` (a face of anger is anger and, weaker, reproach).
-2. Extra `EmotionKey`s (explicit emotion keys, the composer's appraisals) given to the
-   `EmotionTimeline`, which the model does not store yet.
+2. `TimedEmotion`s given to the `EmotionTimeline`: the project's emotion keys once their
+   times are resolved (`project_emotion_keys`) and the composer's appraisals.
 
 Global variables (docs/director.md):
 - valence v(t) = Σ s_e·I_e(t) / max(1, Σ I_e(t)), in [-1, 1], s_e the emotion's sign;
@@ -27,8 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from studio.model.kinds import Emotion, Expression, Interpolation, TrackKind
-from studio.model.project import EmotionKey as ModelEmotionKey
-from studio.model.project import ExpressionKey, Project
+from studio.model.project import EmotionKey, ExpressionKey, Project
 from studio.model.schedule import Schedule
 
 Float = NDArray[np.float64]
@@ -88,9 +87,10 @@ _CODE = {Interpolation.STEP: _STEP, Interpolation.LINEAR: _LINEAR, Interpolation
 
 
 @dataclass(frozen=True)
-class EmotionKey:
-    """An explicit emotion of a character at `time_s` (project seconds), on to the next key as
-    `interpolation` says."""
+class TimedEmotion:
+    """An emotion of one character at `time_s` (project seconds), on to the next as
+    `interpolation` says: an EML emotion key (studio.model.project.EmotionKey) once its time is
+    resolved, or one of the composer's appraisals."""
 
     character_id: str
     time_s: float
@@ -100,7 +100,7 @@ class EmotionKey:
 
 
 @dataclass(frozen=True)
-class Curve:
+class KeyCurve:
     """Keys of one value, sorted by time: the face_keys curve, evaluated for many times at once."""
 
     times: Float
@@ -108,9 +108,9 @@ class Curve:
     codes: NDArray[np.int8]
 
     @staticmethod
-    def of(keys: Iterable[tuple[float, float, Interpolation]]) -> Curve:
+    def of(keys: Iterable[tuple[float, float, Interpolation]]) -> KeyCurve:
         ordered = sorted(keys, key=lambda k: k[0])
-        return Curve(
+        return KeyCurve(
             np.array([k[0] for k in ordered], np.float64),
             np.clip(np.array([k[1] for k in ordered], np.float64), 0.0, 1.0),
             np.array([_CODE[k[2]] for k in ordered], np.int8),
@@ -133,7 +133,9 @@ class Curve:
         return np.where(i < 0, 0.0, out)
 
 
-def face_curves(project: Project, schedule: Schedule, character_id: str) -> dict[Expression, Curve]:
+def face_curves(
+    project: Project, schedule: Schedule, character_id: str
+) -> dict[Expression, KeyCurve]:
     """The character's expression keys as one curve per expression."""
     keys: dict[Expression, list[tuple[float, float, Interpolation]]] = {}
     for track in project.tracks_of(character_id):
@@ -143,14 +145,14 @@ def face_curves(project: Project, schedule: Schedule, character_id: str) -> dict
             time = schedule.key_times.get((track.id, i))
             if time is not None and isinstance(key, ExpressionKey):
                 keys.setdefault(key.expression, []).append((time, key.weight, key.interpolation))
-    return {x: Curve.of(k) for x, k in keys.items()}
+    return {x: KeyCurve.of(k) for x, k in keys.items()}
 
 
 class EmotionTimeline:
     """Every character's emotion intensities as functions of time."""
 
     def __init__(
-        self, project: Project, schedule: Schedule, extra_keys: Iterable[EmotionKey] = ()
+        self, project: Project, schedule: Schedule, extra_keys: Iterable[TimedEmotion] = ()
     ) -> None:
         self.character_ids = tuple(c.id for c in project.characters)
         self._face = {c: face_curves(project, schedule, c) for c in self.character_ids}
@@ -159,7 +161,7 @@ class EmotionTimeline:
             explicit.setdefault((k.character_id, k.emotion), []).append(
                 (k.time_s, k.intensity, k.interpolation)
             )
-        self._explicit = {key: Curve.of(v) for key, v in explicit.items()}
+        self._explicit = {key: KeyCurve.of(v) for key, v in explicit.items()}
 
     def intensities(self, character_id: str, times: Float) -> Float:
         """(E, N) intensities, EMOTIONS order, of one character at `times` (project seconds)."""
@@ -229,7 +231,7 @@ def emotion_at(index: int) -> Emotion | None:
     return EMOTIONS[index] if index >= 0 else None
 
 
-def project_emotion_keys(project: Project, schedule: Schedule) -> list[EmotionKey]:
+def project_emotion_keys(project: Project, schedule: Schedule) -> list[TimedEmotion]:
     """The explicit emotion keys on the characters' expression tracks, in project seconds."""
     found = []
     for character in project.characters:
@@ -238,9 +240,9 @@ def project_emotion_keys(project: Project, schedule: Schedule) -> list[EmotionKe
                 continue
             for i, key in enumerate(track.keys):
                 time = schedule.key_times.get((track.id, i))
-                if isinstance(key, ModelEmotionKey) and time is not None:
+                if isinstance(key, EmotionKey) and time is not None:
                     found.append(
-                        EmotionKey(
+                        TimedEmotion(
                             character.id, time, key.emotion, key.intensity, key.interpolation
                         )
                     )

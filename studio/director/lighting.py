@@ -22,14 +22,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.director.cinematography import ShotCamera, Vec3, frame_character, shot_camera
+from studio.director.cinematography import Vec3
 from studio.director.emotion import VALENCE_SIGN
 from studio.director.rules import Color, DirectorRules
-from studio.director.tracking import tracks_for
 from studio.model.content import LightContent
-from studio.model.kinds import CameraAngle, Emotion, LightRole, ShotDistance
-from studio.model.project import Character, Clip, Project
-from studio.model.schedule import Schedule
+from studio.model.kinds import Emotion, LightRole
 
 Float = NDArray[np.float64]
 
@@ -96,6 +93,15 @@ def three_point_positions(camera_m: Vec3, subject_m: Vec3) -> dict[LightRole, Ve
     }
 
 
+DEFAULT_LIGHTS: dict[LightRole, tuple[Color, float]] = {
+    LightRole.KEY: ((1.0, 0.97, 0.92), 0.85),
+    LightRole.FILL: ((0.92, 0.95, 1.0), 0.4),
+    LightRole.BACK: ((1.0, 1.0, 1.0), 0.45),
+}
+"""Neutral three-point lighting (colour, intensity) where no light clip of a role plays: the
+preview and the exports both light with it."""
+
+
 @dataclass(frozen=True)
 class PlacedLight:
     """A light as the preview and the export draw it: a point light with a place."""
@@ -104,48 +110,3 @@ class PlacedLight:
     position_m: Vec3
     color: Color
     intensity: float
-
-
-def _active(project: Project, schedule: Schedule, track_id: str, t: float) -> list[Clip]:
-    """The track's clips playing at `t`, the latest-starting last."""
-    playing = [
-        c
-        for c in project.track(track_id).clips
-        if c.id in schedule.clip_ranges and schedule.clip_ranges[c.id].contains(t)
-    ]
-    return sorted(playing, key=lambda c: schedule.clip_ranges[c.id].start_s)
-
-
-def camera_at(project: Project, schedule: Schedule, t: float) -> ShotCamera:
-    """The camera of the shot playing at `t` (a medium eye-level shot of the first character
-    when none plays), as the preview and the exports show it: placed for its target's
-    whereabouts during the shot and carried along by its walk."""
-    shots = _active(project, schedule, "camera", t)
-    if not shots:
-        return default_camera(project)
-    clip = shots[-1]
-    target = getattr(clip.content, "target", "")
-    offset = (0.0, 0.0, 0.0)
-    for c in project.characters:
-        if c.id == target:
-            x, _, z = (float(v) for v in tracks_for(project, schedule).travel(c, np.array([t]))[0])
-            offset = (x, 0.0, z)
-    return shot_camera(project, clip, t, offset, schedule)
-
-
-def lights_at(project: Project, schedule: Schedule, t: float) -> list[PlacedLight]:
-    """The lights at project time `t`: each role's latest light clip playing then, placed by
-    `three_point_positions` from the current camera and what it looks at."""
-    camera = camera_at(project, schedule, t)
-    places = three_point_positions(camera.position_m, camera.look_at_m)
-    by_role: dict[LightRole, LightContent] = {}
-    for clip in _active(project, schedule, "light", t):
-        if isinstance(clip.content, LightContent):
-            by_role[clip.content.role] = clip.content
-    return [PlacedLight(role, places[role], c.color, c.intensity) for role, c in by_role.items()]
-
-
-def default_camera(project: Project) -> ShotCamera:
-    """A medium eye-level shot of the first character, for scenes with no shot yet."""
-    character = project.characters[0] if project.characters else Character("scene", "scene")
-    return frame_character(character, ShotDistance.MEDIUM, CameraAngle.EYE)

@@ -1,5 +1,6 @@
 """What the preview draws, as plain numpy: the unit meshes (capsule, box, cylinder) uploaded once,
-the segment table that dresses a skeleton in shaded capsules and boxes, the face mesh's static
+the segment table that dresses a skeleton in shaded capsules and boxes (the dress and every
+colour are studio.formats.world.looks, which the exports draw too), the face mesh's static
 data, and the per-frame instance rows (a rigid model matrix, a scale + length, a colour).
 
 A capsule instance is the unit sphere split at its equator: the vertex shader scales it by
@@ -9,7 +10,6 @@ its length. A box instance is the unit cube scaled by its size; a sphere is a ca
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -22,6 +22,7 @@ from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.props import Primitive
 from studio.face.model import FaceModel
+from studio.formats.world import looks
 
 Float = NDArray[np.float64]
 F32 = NDArray[np.float32]
@@ -39,7 +40,8 @@ class MeshKind(IntEnum):
     """A grid of quads, fine enough to light per vertex."""
 
 
-SMALL_RADIUS_M = 0.015
+SHIRTS = looks.SHIRTS
+PROP_COLOURS = looks.PROP_COLOURS
 Mesh = tuple[F32, NDArray[np.int32]]
 
 
@@ -49,13 +51,6 @@ def _indexed(rows: Sequence[tuple[float, ...]]) -> Mesh:
     return verts, inverse.reshape(-1).astype(np.int32)
 
 
-SKIN = (0.86, 0.66, 0.54)
-HAIR = (0.22, 0.14, 0.09)
-TROUSERS = (0.18, 0.22, 0.36)
-SHOES = (0.12, 0.1, 0.09)
-SHIRTS = ((0.75, 0.25, 0.2), (0.2, 0.55, 0.35), (0.85, 0.7, 0.25), (0.4, 0.35, 0.7))
-FLOOR = (0.62, 0.6, 0.56)
-PROP_COLOURS = ((0.55, 0.38, 0.22), (0.6, 0.6, 0.62), (0.45, 0.3, 0.2), (0.7, 0.5, 0.3))
 FLOOR_DEPTH_OFFSET = (1.0, 4.0)
 """glPolygonOffset (factor, units) of the checkered floor: behind anything coplanar with it."""
 
@@ -125,108 +120,27 @@ class SegmentTable:
     kinds: NDArray[np.int64]
 
 
-def _turn_y_to(d: Float) -> Float:
-    """The shortest-arc quaternion turning +Y onto direction `d`."""
-    d = d / max(float(np.linalg.norm(d)), 1e-12)
-    axis = np.cross([0.0, 1.0, 0.0], d)
-    s = float(np.linalg.norm(axis))
-    if s < 1e-9:
-        return quat.identity() if d[1] > 0 else quat.from_axis_angle((1.0, 0.0, 0.0), math.pi)
-    return quat.from_axis_angle(axis / s, math.atan2(s, float(d[1])))
-
-
-class _Dresser:
-    def __init__(self, skeleton: Skeleton, shirt: tuple[float, float, float]) -> None:
-        self.sk, self.shirt = skeleton, shirt
-        self.rows: list[tuple[int, Float, Float, tuple[float, ...], tuple[float, ...], int]] = []
-        self.s = skeleton.scale
-
-    def first(self, *names: str) -> str:
-        return next(n for n in names if self.sk.has(n))
-
-    def point(self, ref: tuple[float, float, float]) -> Float:
-        return self.sk.rest_point(np.array(ref))
-
-    def capsule(self, joint: str, a: Float, b: Float, radii: tuple[float, float, float],
-                color: tuple[float, float, float]) -> None:  # fmt: skip
-        j = self.sk.index(joint)
-        r = np.array(radii) * self.s
-        d = b - a
-        length = float(np.linalg.norm(d))
-        q = _turn_y_to(d) if length > 1e-9 else quat.identity()
-        kind = MeshKind.SMALL_CAPSULE if max(radii) < SMALL_RADIUS_M else MeshKind.CAPSULE
-        self.rows.append((j, q, a - self.sk.centers[j], (*r, length), (*color, 0.0), kind))
-
-    def limb(self, a: str, b: str, radius: float, color: tuple[float, float, float]) -> None:
-        r = radius
-        self.capsule(a, self.sk.center(a), self.sk.center(b), (r, r, r), color)
-
-    def box(self, joint: str, centre: Float, size: tuple[float, float, float],
-            color: tuple[float, float, float]) -> None:  # fmt: skip
-        j = self.sk.index(joint)
-        scale = (*(np.array(size) * self.s), 0.0)
-        row = (j, quat.identity(), centre - self.sk.centers[j], scale, (*color, 0.0), MeshKind.BOX)
-        self.rows.append(row)
-
-
-def _dress_torso_and_head(d: _Dresser) -> None:
-    sk, p = d.sk, d.point
-    d.capsule("sacroiliac", p((0, 0.88, -0.01)), p((0, 0.97, -0.01)), (0.16, 0.08, 0.11), TROUSERS)
-    belly = d.first("vl3", "vl5")
-    d.capsule(belly, p((0, 1.02, -0.02)), p((0, 1.2, -0.02)), (0.14, 0.08, 0.1), d.shirt)
-    chest = d.first("vt6", "vt10", "vl1", "vl5")
-    d.capsule(chest, p((0, 1.26, -0.03)), p((0, 1.40, -0.03)), (0.16, 0.1, 0.11), d.shirt)
-    neck = d.first("vc4", "vc2", "skullbase")
-    d.capsule(neck, sk.center(neck) + p((0, -0.06, 0.02)) - p((0, 0, 0)), sk.center("skullbase"),
-              (0.045, 0.045, 0.045), SKIN)  # fmt: skip
-    head = sk.center("skullbase")
-    d.capsule("skullbase", head + d.s * np.array([0, 0.03, -0.04]), head + d.s * np.array([0, 0.03, -0.04]),
-              (0.07, 0.095, 0.08), SKIN)  # fmt: skip
-    hair = head + d.s * np.array([0, 0.045, -0.05])
-    d.capsule("skullbase", hair, hair, (0.076, 0.096, 0.08), HAIR)
-
-
-def _dress_side(d: _Dresser, side: str) -> None:
-    sk, sign = d.sk, 1.0 if side == "l" else -1.0
-    d.limb(f"{side}_hip", f"{side}_knee", 0.068, TROUSERS)
-    d.limb(f"{side}_knee", f"{side}_ankle", 0.05, TROUSERS)
-    ankle = sk.center(f"{side}_ankle")
-    foot = np.array([ankle[0], d.s * 0.035, ankle[2] + d.s * 0.085])
-    d.box(f"{side}_ankle", foot, (0.095, 0.07, 0.27), SHOES)
-    collar = sk.parent(f"{side}_shoulder") or "vt1"
-    base = sk.center(d.first("vt1", "vt6", "vl5")) * np.array([0, 1, 1]) + d.s * np.array(
-        [sign * 0.03, -0.01, 0.0]
-    )
-    d.capsule(collar, base, sk.center(f"{side}_shoulder"), (0.05, 0.05, 0.05), d.shirt)
-    d.limb(f"{side}_shoulder", f"{side}_elbow", 0.045, d.shirt)
-    d.limb(f"{side}_elbow", f"{side}_wrist", 0.036, d.shirt)
-    _dress_hand(d, side)
-
-
-def _dress_hand(d: _Dresser, side: str) -> None:
-    sk, wrist = d.sk, f"{side}_wrist"
-    w = sk.center(wrist)
-    d.box(wrist, w + d.s * np.array([0.0, -0.042, -0.008]), (0.028, 0.085, 0.095), SKIN)
-    if not sk.has(f"{side}_index1"):  # LOA1: a mitten for the fingers
-        tip = w + d.s * np.array([0.0, -0.17, -0.008])
-        d.capsule(wrist, w + d.s * np.array([0.0, -0.09, -0.008]), tip, (0.013, 0.013, 0.04), SKIN)
-        return
-    for finger, r in (("thumb", 0.0105), ("index", 0.0085), ("middle", 0.009), ("ring", 0.0085), ("pinky", 0.0075)):  # fmt: skip
-        chain = [f"{side}_{finger}{k}" for k in range(1, 4)]
-        for a, b in itertools.pairwise(chain):
-            d.limb(a, b, r, SKIN)
-        end = sk.center(chain[-1])
-        tip = end + 0.8 * (end - sk.center(chain[-2]))
-        d.capsule(chain[-1], end, tip, (r, r, r), SKIN)
-
-
 def segment_table(skeleton: Skeleton, shirt: tuple[float, float, float]) -> SegmentTable:
-    """The segments that dress `skeleton` (LOA1 or LOA2) as a person, sorted by mesh kind."""
-    d = _Dresser(skeleton, shirt)
-    _dress_torso_and_head(d)
-    for side in ("l", "r"):
-        _dress_side(d, side)
-    rows = sorted(d.rows, key=lambda r: r[5])
+    """The segments that dress `skeleton` (LOA1 or LOA2) as a person (studio.formats.world.
+    looks.dress, which the exports draw too), sorted by mesh kind."""
+    rows = sorted(
+        (
+            (
+                p.joint,
+                p.rotation,
+                p.offset_m,
+                p.scale_len,
+                (*p.color, 0.0),
+                MeshKind.BOX
+                if p.shape == "box"
+                else MeshKind.SMALL_CAPSULE
+                if p.small
+                else MeshKind.CAPSULE,
+            )
+            for p in looks.dress(skeleton, shirt)
+        ),
+        key=lambda r: r[5],
+    )
     return SegmentTable(
         np.array([r[0] for r in rows], np.int64),
         quat.to_matrix(np.array([r[1] for r in rows], np.float64)),
@@ -299,31 +213,19 @@ def floor_mesh(cells: int = 48) -> Mesh:
     return verts, np.array(indices, np.int32)
 
 
-def floor_instance(centre_m: Float, size_m: float = 24.0) -> F32:
+def floor_instance(centre_m: Float, size_m: float = looks.FLOOR_SIZE_M) -> F32:
     """The checkered floor (y = 0) around a point, on whole metres so its lighting stays put.
     The renderer draws it pushed back in depth (`FLOOR_DEPTH_OFFSET`), so that whatever lies
     on it (a set's floor, a house's base) is drawn over it instead of fighting it in stripes."""
     centre = np.array([round(float(centre_m[0])), 0.0, round(float(centre_m[2]))])
     scale = np.array([[size_m, 1.0, size_m, 0.0]])
-    return instance_rows(np.identity(3)[None], centre[None], scale, np.array([(*FLOOR, 1.0)]))
-
-
-FACE_COLOURS = {
-    "lip": (0.72, 0.36, 0.36),
-    "eye": (0.95, 0.95, 0.93),
-    "iris": (0.12, 0.2, 0.28),
-    "mouth_cavity": (0.25, 0.05, 0.06),
-}
+    return instance_rows(np.identity(3)[None], centre[None], scale, np.array([(*looks.FLOOR, 1.0)]))
 
 
 def face_vertex_data(face: FaceModel) -> tuple[F32, NDArray[np.int32], F32]:
     """(V, 6) rest position + colour rows, (T*3,) indices, and the displacement fields as a
     (V, P, 3) float32 array (P atomic parameters in `sorted(face.atomic)` order)."""
-    colours = np.tile(np.array(SKIN), (len(face.rest), 1))
-    for region, key in (("upper_lip", "lip"), ("lower_lip", "lip"), ("eye_l", "eye"),
-                        ("eye_r", "eye"), ("iris_l", "iris"), ("iris_r", "iris"),
-                        ("mouth_cavity", "mouth_cavity")):  # fmt: skip
-        colours[face.regions[region]] = FACE_COLOURS[key]
+    colours = looks.face_colours(face)
     verts = np.concatenate([face.rest, colours], axis=1).astype(np.float32)
     fields = np.stack([face.field(n) for n in sorted(face.atomic)], axis=1).astype(np.float32)
     return verts, face.triangles.reshape(-1).astype(np.int32), fields

@@ -19,12 +19,13 @@ from studio.core.errors import StudioError
 from studio.engine.humanoid import Skeleton
 from studio.engine.props import UnknownPropError, catalogue
 from studio.face.model import face_model
+from studio.formats.world import looks
 from studio.preview import geometry as geo
 from studio.preview.camera import CameraView
 from studio.preview.scene import Scene
 
-BACKGROUND = (0.78, 0.84, 0.9)
-AMBIENT = (0.22, 0.22, 0.24)
+BACKGROUND = looks.SKY_COLOR
+AMBIENT = looks.AMBIENT
 MSAA_SAMPLES = 4
 
 
@@ -185,7 +186,7 @@ class Renderer:
                 entry = catalogue()[p.kind]
             except (UnknownPropError, KeyError):
                 continue
-            colour = geo.PROP_COLOURS[sum(map(ord, p.kind)) % len(geo.PROP_COLOURS)]
+            colour = looks.prop_colour(p.kind)
             for kind, found in geo.prop_instances(
                 entry.geometry, p.rotation, p.translation, colour
             ).items():

@@ -1,9 +1,9 @@
 """The evaluated scene at a time, as the renderer draws it: every character's posed joints and
 face parameters, the props' transforms, the camera and the three lights. Pure data, no GL.
 
-The camera is the director's shot playing at the time (following its target's travel), else a
-camera framing every character's whole body; the lights are the director's key/fill/back
-colours and intensities, placed around what the camera looks at.
+The camera and the lights are the director's at the time (studio/director/camera.py, which
+the exports call too): the shot playing then, else every character framed whole; the key, fill
+and back lights placed around what the camera looks at.
 """
 
 from __future__ import annotations
@@ -15,28 +15,24 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.director.cinematography import shot_camera
-from studio.director.lighting import three_point_positions
+from studio.director import lighting
+from studio.director.camera import CameraPath, Posed, SceneCamera
 from studio.engine import quaternion as quat
-from studio.engine.evaluate import Evaluator, PoseFrames
+from studio.engine.clip_plan import PoseFrames
+from studio.engine.evaluate import Evaluator
 from studio.engine.humanoid import Skeleton
 from studio.engine.prop_motion import prop_transforms
 from studio.engine.sites import body_sites
 from studio.face.model import face_model
-from studio.model.content import LightContent
-from studio.model.kinds import LightRole, TrackKind, VisemeSet
+from studio.model.kinds import LightRole, VisemeSet
 from studio.model.project import Project
-from studio.preview.camera import CameraView, FramingTurn, default_turn, framing_camera, from_shot
+from studio.preview.camera import CameraView, from_shot
 
 Float = NDArray[np.float64]
 Color = tuple[float, float, float]
 
-DEFAULT_LIGHTS: dict[LightRole, tuple[Color, float]] = {
-    LightRole.KEY: ((1.0, 0.97, 0.92), 0.85),
-    LightRole.FILL: ((0.92, 0.95, 1.0), 0.4),
-    LightRole.BACK: ((1.0, 1.0, 1.0), 0.45),
-}
-"""Neutral three-point lighting where the project has no light clips playing."""
+DEFAULT_LIGHTS = lighting.DEFAULT_LIGHTS
+"""Neutral three-point lighting where the project has no light clips playing (the director's)."""
 
 
 @dataclass(frozen=True)
@@ -173,10 +169,8 @@ def _levels(skeleton: Skeleton) -> list[NDArray[np.int64]]:
 _LEVELS: dict[int, tuple[Skeleton, list[NDArray[np.int64]]]] = {}
 
 
-def _moved(camera: CameraView, offset: tuple[float, float, float]) -> CameraView:
-    eye = tuple(float(a + b) for a, b in zip(camera.eye_m, offset, strict=True))
-    target = tuple(float(a + b) for a, b in zip(camera.target_m, offset, strict=True))
-    return dataclasses.replace(camera, eye_m=eye, target_m=target)  # type: ignore[arg-type]
+def _vec(v: Float) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 class SceneBuilder:
@@ -187,8 +181,7 @@ class SceneBuilder:
         self.project: Project = evaluator.project
         self.aspect = aspect
         self._has_props = bool(self.project.props)
-        self._shots: dict[str, CameraView] = {}
-        self._turns: dict[float, FramingTurn] = {}
+        self.filming = SceneCamera(evaluator, aspect)
 
     def characters(self, t: float) -> tuple[CharacterFrame, ...]:
         """Every character posed at `t`: one batched evaluation of the whole cast
@@ -223,60 +216,32 @@ class SceneBuilder:
         )
 
     def camera(self, t: float, chars: tuple[CharacterFrame, ...]) -> tuple[CameraView, bool]:
-        """The director's shot at `t` (following its target's travel), else a full-body
-        framing of every character."""
-        track = next((k for k in self.project.tracks if k.kind is TrackKind.CAMERA), None)
-        ranges = self.ev.schedule.clip_ranges
-        playing = [
-            c for c in (track.clips if track else []) if c.id in ranges and ranges[c.id].contains(t)
-        ]
-        if playing:
-            clip = max(playing, key=lambda c: ranges[c.id].start_s)
-            target = getattr(clip.content, "target", "")
-            offset = (0.0, 0.0, 0.0)
-            for frame, c in zip(chars, self.project.characters, strict=False):
-                if frame.character_id == target:
-                    root = frame.joint_positions[0] - frame.skeleton.centers[0]
-                    offset = (float(root[0] - c.position[0]), 0.0, float(root[2] - c.position[2]))
-            shot = self._shots.get(clip.id)
-            if shot is None:  # the fitted shot depends only on the clip: cache it
-                shot = from_shot(shot_camera(self.project, clip, t, schedule=self.ev.schedule))
-                self._shots[clip.id] = shot
-            return _moved(shot, offset), True
-        points = [np.zeros((1, 3))]
-        for frame in chars:
-            feet = frame.joint_positions.copy()
-            feet[:, 1] = 0.0
-            points += [frame.joint_positions, feet, head_top(frame)[None]]
-        if not chars:
-            points.append(np.array([[0.0, 1.7, 0.0]]))
-        turn = self._turns.get(self.aspect)
-        if turn is None:  # decided once for the whole project, so the camera does not jump
-            turn = default_turn(self.project, self.aspect, self.ev.schedule)
-            self._turns[self.aspect] = turn
-        camera = framing_camera(
-            np.concatenate(points), self.aspect, yaw_rad=turn.yaw_rad, pitch_rad=turn.pitch_rad
-        )
-        return camera, False
+        """The director's camera at `t` (studio.director.camera: the shot playing then, else
+        every character framed whole), from the characters as they are posed at `t`."""
+        figures = {
+            c.character_id: Posed(c.joint_positions[None], head_top(c)[None], c.skeleton)
+            for c in chars
+        }
+        shot, directed = self.filming.at(t, figures)
+        return from_shot(shot), directed
 
     def lights(self, t: float, camera: CameraView) -> tuple[LightFrame, ...]:
-        places = three_point_positions(camera.eye_m, camera.target_m)
-        ranges = self.ev.schedule.clip_ranges
-        directed: dict[LightRole, LightContent] = {}
-        for track in self.project.tracks:
-            if track.kind is not TrackKind.LIGHT:
-                continue
-            playing = [c for c in track.clips if c.id in ranges and ranges[c.id].contains(t)]
-            for clip in sorted(playing, key=lambda c: ranges[c.id].start_s):
-                if isinstance(clip.content, LightContent):
-                    directed[clip.content.role] = clip.content
-        out = []
-        for role, (color, intensity) in DEFAULT_LIGHTS.items():
-            light = directed.get(role)
-            if light is not None:
-                color, intensity = light.color, light.intensity
-            out.append(LightFrame(role, places[role], color, intensity))
-        return tuple(out)
+        """The key, fill and back lights at `t` around `camera` (the director's, else the
+        neutral defaults)."""
+        times = np.array([t])
+        path = CameraPath(
+            np.array([camera.eye_m]), np.array([camera.target_m]),
+            np.array([camera.field_of_view_rad]), np.array([True]),
+        )  # fmt: skip
+        return tuple(
+            LightFrame(
+                light.role,
+                _vec(light.position_m[0]),
+                _vec(light.color[0]),
+                float(light.intensity[0]),
+            )
+            for light in self.filming.lights_over(times, path)
+        )
 
     def at(self, t: float) -> Scene:
         chars = self.characters(t)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from studio.director import plan
+from studio.director.camera import camera_at
 from studio.director.emotion import EmotionTimeline
-from studio.director.lighting import camera_at
 from studio.director.placing import check_times
 from studio.director.poi import sample_points
 from studio.director.rules import default_rules

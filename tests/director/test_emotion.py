@@ -8,10 +8,10 @@ from hypothesis import strategies as st
 
 from studio.director.emotion import (
     INDEX,
-    Curve,
     Emotion,
-    EmotionKey,
     EmotionTimeline,
+    KeyCurve,
+    TimedEmotion,
     arousal,
     mood,
     valence,
@@ -35,7 +35,10 @@ def test_an_angry_face_is_anger_and_some_reproach() -> None:
 def test_explicit_emotion_keys_plug_in_beside_the_face() -> None:
     p = cast("john")
     feel(p, "john", Expression.JOY, [(0.0, 0.4)])
-    keys = [EmotionKey("john", 1.0, Emotion.PRIDE, 0.9), EmotionKey("john", 2.0, Emotion.JOY, 0.7)]
+    keys = [
+        TimedEmotion("john", 1.0, Emotion.PRIDE, 0.9),
+        TimedEmotion("john", 2.0, Emotion.JOY, 0.7),
+    ]
     timeline = EmotionTimeline(p, resolve(p), keys)
     at_3 = timeline.state("john", 3.0)
     assert at_3[Emotion.PRIDE] == 0.9
@@ -59,7 +62,7 @@ def test_the_vectorised_curve_is_the_face_curve(
     keys: list[tuple[float, float, Interpolation]], times: list[float]
 ) -> None:
     ordered = sorted(keys, key=lambda k: k[0])
-    got = Curve.of(ordered)(np.array(times))
+    got = KeyCurve.of(ordered)(np.array(times))
     want = [curve_value(ordered, t) for t in times]
     assert np.allclose(got, want)
 

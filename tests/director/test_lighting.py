@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from studio.director import direct, plan
-from studio.director.lighting import light_contents, lights_at, three_point_positions
+from studio.director.camera import lights_at
+from studio.director.lighting import light_contents, three_point_positions
 from studio.director.rules import default_rules
 from studio.model.content import LightContent
 from studio.model.kinds import Emotion, Expression, LightRole

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from studio.director import plan
-from studio.director.lighting import camera_at
+from studio.director.camera import camera_at
 from studio.director.occlusion import Surroundings, blockers
 from studio.director.sets import filmed_sets
 from studio.director.tracking import tracks_for

@@ -12,7 +12,7 @@ import pytest
 from numpy.typing import NDArray
 
 from studio.cli import main
-from studio.director.lighting import camera_at
+from studio.director.camera import camera_at
 from studio.director.occlusion import Surroundings, blockers
 from studio.director.sets import filmed_sets
 from studio.director.tracking import tracks_for

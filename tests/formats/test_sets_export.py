@@ -15,11 +15,12 @@ from studio.cli import main
 from studio.edit import AddCharacter, AddProp, Macro
 from studio.engine.props import catalogue
 from studio.formats import eml
-from studio.formats.world.looks import SKY_COLOR
+from studio.formats.world.looks import SKY_COLOR, shown
 from studio.formats.write.vrml97.text import num
 from studio.model.kinds import PropClass
 from studio.model.project import Character, Project, Prop
 from tests.test_viewer import TOOLS, problems, screenshot
+from tests.test_viewer_compare import background
 
 KITCHEN = catalogue()["kitchen"]
 
@@ -57,7 +58,8 @@ def test_the_x3d_holds_the_kitchen_s_walls_in_their_colours(tmp_path: Path) -> N
     for wall in KITCHEN.walls():
         assert (num(wall.offset_m), num(wall.size_m)) in boxes
     colours = {m.get("diffuseColor") for m in kitchen.iter("Material")}
-    assert {num(p.color) for p in KITCHEN.geometry if p.color is not None} <= colours
+    # The catalogue's colours, as a viewer is given them (studio.formats.world.looks.shown).
+    assert {num(shown(p.color)) for p in KITCHEN.geometry if p.color is not None} <= colours
     assert len(colours) >= 3
 
 
@@ -87,6 +89,6 @@ def test_view3dscene_opens_the_kitchen_and_shows_its_walls(tmp_path: Path) -> No
     without = screenshot(alone, 0.0, tmp_path / "anna.png")
     sky = np.round(np.array(SKY_COLOR) * 255)
     not_sky = np.abs(with_set - sky).sum(axis=-1) > 24
-    # The figure alone leaves most of the picture sky; in the kitchen its walls fill it.
-    assert (np.abs(without - sky).sum(axis=-1) > 24).mean() < 0.5
+    # The figure alone leaves most of the picture sky or floor; in the kitchen its walls fill it.
+    assert (~background(without)).mean() < 0.5
     assert not_sky.mean() > 0.8

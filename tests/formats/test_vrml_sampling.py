@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from studio.director.camera import SceneCamera
 from studio.director.lighting import three_point_positions
 from studio.formats.world.humanoid import sampled_pose, sparse_pose
-from studio.formats.world.scene import _cameras, _light_places, _shots
 from studio.pipeline.spoken import evaluator_for, load_spoken
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "projects_example"
@@ -43,17 +43,21 @@ def test_a_character_standing_still_is_sampled_at_two_frames() -> None:
 def test_cameras_and_lights_for_all_frames_are_those_frame_by_frame() -> None:
     result, _, schedule = load_spoken(EXAMPLES / "director.eml")
     ev = evaluator_for(result, schedule)
-    project = result.project
+    filming = SceneCamera(ev)
     times = np.arange(0.0, schedule.duration_s, 1 / 10)
-    shots = _shots(project, ev)
+    shots = filming.shot_spans()
     assert len(shots) >= 2  # the director cut at least once
-    positions, orientations, looks, _fov = _cameras(project, shots, times, {}, 10.0)
-    assert len(np.unique(np.round(positions, 6), axis=0)) >= 2
+    path = filming.over(times)
+    assert len(np.unique(np.round(path.position_m, 6), axis=0)) >= 2
+    lights = filming.lights_over(times, path)
     for i in range(0, len(times), 7):
-        t = times[i]
+        t = float(times[i])
         playing = [c for start, end, c in shots if start <= t < end + 1e-9]
         assert playing, f"no shot at {t}"
-        places = three_point_positions(tuple(positions[i]), tuple(looks[i]))
-        for role, place in _light_places(positions[i : i + 1], looks[i : i + 1]).items():
-            assert np.allclose(place[0], places[role])
-    assert np.allclose(np.linalg.norm(orientations, axis=1), 1.0)
+        one, directed = filming.at(t)
+        assert directed
+        assert np.allclose(one.position_m, path.position_m[i], atol=1e-9)
+        places = three_point_positions(one.position_m, one.look_at_m)
+        for light in lights:
+            assert np.allclose(light.position_m[i], places[light.role])
+    assert np.allclose(np.linalg.norm(path.orientations(), axis=1), 1.0)

@@ -12,10 +12,12 @@ writers draw. Their public names are importable from here too.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
+from studio.director.camera import DEFAULT_ASPECT
 from studio.engine.evaluate import Evaluator
 from studio.formats.world.face import SMOOTH_SAMPLES, FaceKeys, curve_at, face_morph
 from studio.formats.world.humanoid import CHUNK_FRAMES, humanoid_world, sampled_pose
@@ -35,7 +37,7 @@ from studio.formats.world.records import (
     def_name,
     reduced,
 )
-from studio.formats.world.scene import Shots, sample_scene, sounds
+from studio.formats.world.scene import sample_scene, sounds
 
 __all__ = [
     "CHUNK_FRAMES",
@@ -51,7 +53,6 @@ __all__ = [
     "HumanoidWorld",
     "LightWorld",
     "PropWorld",
-    "Shots",
     "SoundWorld",
     "World",
     "build_world",
@@ -70,19 +71,27 @@ def _grid(ev: Evaluator, duration_s: float, fps: float) -> Float:
 
 
 def build_world(
-    ev: Evaluator, project_file: Path, out_file: Path, fps: float = 30.0, title: str | None = None
+    ev: Evaluator,
+    project_file: Path,
+    out_file: Path,
+    fps: float = 30.0,
+    title: str | None = None,
+    aspect: float = DEFAULT_ASPECT,
 ) -> World:
-    """Sample the whole project on one clock at `fps` frames per second."""
+    """Sample the whole project on one clock at `fps` frames per second (the default camera
+    framing everyone for pictures `aspect` wide over high, as the preview does)."""
     project = ev.project
     duration = max(ev.schedule.duration_s, 1.0 / fps)
     times = _grid(ev, duration, fps)
     warnings: list[str] = []
     several = len(project.characters) > 1
     humanoids = [
-        humanoid_world(ev, c, times, f"{def_name(c.id)}_" if several else "", project)
-        for c in project.characters
+        replace(
+            humanoid_world(ev, c, times, f"{def_name(c.id)}_" if several else "", project),
+            index=i,
+        )
+        for i, c in enumerate(project.characters)
     ]
-    travel = {h.character.id: h.root_samples for h in humanoids}
     world = World(
         title or project.title,
         duration,
@@ -95,6 +104,7 @@ def build_world(
         0.785398,
         [],
         warnings,
+        aspect=aspect,
     )
-    sample_scene(world, ev, project, times, travel)
+    sample_scene(world, ev, project, times)
     return world

@@ -13,6 +13,7 @@ from studio.engine.evaluate import Evaluator
 from studio.engine.face_keys import curve_value  # noqa: F401  (the curve rule face_curves follows)
 from studio.engine.humanoid import Skeleton
 from studio.face.model import face_model
+from studio.formats.world import looks
 from studio.formats.world.records import (
     CUT_S,
     FaceMorph,
@@ -126,6 +127,7 @@ def face_morph(
         times = _knots(groups, duration_s)
         moves = _displacements(visemes, expressions, times, viseme_set).reshape(len(times), -1, 3)
         points = model.rest[used][None] + moves[:, used]
-        parts.append(FacePart(name, local, reduced(times, points.reshape(len(times), -1))))
+        keys = reduced(times, points.reshape(len(times), -1))
+        parts.append(FacePart(name, local, keys, looks.face_colours(model)[used]))
     skeleton = Skeleton.standard(character.loa, character.scale)
     return FaceMorph(tuple(parts), skeleton.center("skullbase"), character.scale)

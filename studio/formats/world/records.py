@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from studio.director.camera import DEFAULT_ASPECT, DEFAULT_FOV_RAD
 from studio.engine.humanoid import Skeleton
 from studio.engine.props import Primitive
 from studio.model.kinds import LightRole
@@ -83,6 +84,8 @@ class FacePart:
     triangles: NDArray[np.int64]
     points: Curve
     """Keys of the whole point field, flattened: values (K, 3 * points)."""
+    colors: Float = field(default_factory=lambda: np.zeros((0, 3)))
+    """(points, 3) each point's colour (studio.formats.world.looks: skin, lips, eyes)."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +109,9 @@ class HumanoidWorld:
     root_translation: Curve
     face: FaceMorph
     root_samples: Float
-    """The root's translation at every frame (the camera follows it)."""
+    """The root's translation at every frame."""
+    index: int = 0
+    """The character's place in the project (its shirt colour)."""
 
 
 @dataclass(frozen=True)
@@ -148,3 +153,9 @@ class World:
     field_of_view_rad: float
     lights: list[LightWorld]
     warnings: list[str] = field(default_factory=list)
+    camera_field_of_view: Curve = field(
+        default_factory=lambda: Curve(np.zeros(1), np.array([[DEFAULT_FOV_RAD]]))
+    )
+    """Keys of the Viewpoint's fieldOfView (radians): each shot's lens, the default's between."""
+    aspect: float = DEFAULT_ASPECT
+    """The picture's width over its height that the default camera frames everyone for."""

@@ -1,8 +1,6 @@
 """The scene around the figures: speech and music as Sounds on the master clock, the director's
-camera and the three-point lights, sampled where they step (at cuts and cues) for one
-Viewpoint and its PointLights.
-Each shot's camera films from where the preview's does: moved off props and characters that
-would hide its target (studio/director/occlusion.py).
+camera and the three-point lights (studio.director.camera, the function the preview calls),
+sampled where they step (at cuts and cues) for one Viewpoint and its PointLights.
 """
 
 from __future__ import annotations
@@ -13,11 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from studio.core.atomic import atomic_write_bytes
-from studio.director.cinematography import ShotCamera, place_in_time, shot_target
-from studio.director.lighting import three_point_positions
-from studio.director.occlusion import Surroundings
-from studio.director.tracking import figure_during
-from studio.engine import quaternion as quat
+from studio.director.camera import SceneCamera
 from studio.engine.evaluate import Evaluator
 from studio.formats.world.records import (
     CUT_S,
@@ -28,10 +22,8 @@ from studio.formats.world.records import (
     def_name,
     reduced,
 )
-from studio.model.content import CameraShotContent, LightContent, MusicContent, SpeechContent
-from studio.model.kinds import CameraAngle, LightRole, ShotDistance
-from studio.model.project import Character, Clip, Project
-from studio.model.schedule import Schedule
+from studio.model.content import MusicContent, SpeechContent
+from studio.model.project import Project
 
 
 def _audio_url(project_file: Path, audio: str, out_dir: Path) -> tuple[str, bool]:
@@ -93,99 +85,6 @@ def _music_url(piece: str, out_dir: Path) -> tuple[str, bool]:
     return f"music/{source.name}", True
 
 
-Shots = list[tuple[float, float, Clip]]
-
-
-def _shots(project: Project, ev: Evaluator) -> Shots:
-    spans = [(ev.schedule.clip_ranges.get(c.id), c) for c in project.track("camera").clips]
-    return sorted((r.start_s, r.end_s, c) for r, c in spans if r is not None)
-
-
-def _shot_subject(
-    project: Project, clip: Clip | None
-) -> tuple[Character, ShotDistance, CameraAngle]:
-    """Who a shot films, how far and from which angle (no shot: a medium shot of the first)."""
-    if clip is not None and isinstance(clip.content, CameraShotContent):
-        c = clip.content
-        return shot_target(project, c.target), c.shot, c.angle
-    if project.characters:
-        return project.characters[0], ShotDistance.MEDIUM, CameraAngle.EYE
-    return Character("scene", "scene"), ShotDistance.MEDIUM, CameraAngle.EYE
-
-
-def _cameras(
-    project: Project,
-    shots: Shots,
-    t: Float,
-    travel: dict[str, Float],
-    fps: float,
-    schedule: Schedule | None = None,
-) -> tuple[Float, Float, Float, float]:
-    """The director's camera at each of `t`: positions (N, 3), orientations (N, 4) and the
-    points looked at (N, 3), following the target's travel on the floor; and the field of view
-    at the first time. At each time the last shot (by start) playing then is the one seen."""
-    which = np.full(len(t), -1)
-    for i, (start, end, _clip) in enumerate(shots):
-        which[(start <= t) & (t < end + 1e-9)] = i
-    positions, looks = np.empty((len(t), 3)), np.empty((len(t), 3))
-    orientations = np.empty((len(t), 4))
-    fov = 0.0
-    around = Surroundings(project, schedule)
-    for i in np.unique(which).tolist():
-        at = which == i
-        character, shot, angle = _shot_subject(project, shots[i][2] if i >= 0 else None)
-        # A shot is placed over its clip's time (as the preview places it), the default
-        # camera over the times it is seen.
-        span = shots[i][:2] if i >= 0 else (float(t[at].min()), float(t[at].max()))
-        base = _framed(around, character, shot, angle, span)
-        d = np.zeros((int(at.sum()), 3))
-        offset = travel.get(character.id)
-        if offset is not None:
-            k = np.minimum(np.round(t[at] * fps).astype(np.int64), len(offset) - 1)
-            d = offset[k] - np.asarray(character.position, np.float64)
-            d[:, 1] = 0.0
-        positions[at] = np.asarray(base.position_m, np.float64) + d
-        looks[at] = np.asarray(base.look_at_m, np.float64) + d
-        orientations[at] = quat.normalize(np.asarray(base.orientation, np.float64))
-        if at[0]:
-            fov = base.field_of_view_rad
-    return positions, orientations, looks, fov
-
-
-_FRAMED: dict[tuple[object, ...], ShotCamera] = {}
-FRAMED_KEPT = 512
-"""Placed shots kept between exports (their keys hold the surroundings' samples)."""
-
-
-def _framed(
-    around: Surroundings,
-    character: Character,
-    shot: ShotDistance,
-    angle: CameraAngle,
-    span_s: tuple[float, float],
-) -> ShotCamera:
-    """The shot at the character's placement, moved off what would hide it over `span_s`
-    (fitting and placing a shot is slow: once per shot kind and surroundings)."""
-    c = character
-    sight = None if around.empty else around.around(c.id, span_s)
-    turned, lift = figure_during(around.tracks, c, span_s)  # heading, head height then
-    figure = (c.id, c.loa, c.scale, c.position, turned.heading_deg, lift)
-    key = (figure, shot, angle, sight.key if sight is not None else None, span_s)
-    if key not in _FRAMED:
-        if len(_FRAMED) >= FRAMED_KEPT:
-            _FRAMED.clear()
-        # Framed where the figure is during the shot, as the preview frames it.
-        _FRAMED[key] = place_in_time(character, shot, angle, around, span_s).placed.camera
-    return _FRAMED[key]
-
-
-def _local_travel(character: Character, world_root: Float) -> tuple[float, float, float]:
-    heading = quat.from_axis_angle((0.0, 1.0, 0.0), np.radians(character.heading_deg))
-    d = np.asarray(world_root) - np.asarray(character.position, np.float64)
-    x, _, z = (float(v) for v in quat.rotate(quat.conjugate(heading), d))
-    return (x, 0.0, z)
-
-
 def _cut_times(
     project: Project, ev: Evaluator, kinds: tuple[str, ...], duration_s: float
 ) -> list[float]:
@@ -203,61 +102,48 @@ def _with_cuts(times: Float, cuts: list[float]) -> Float:
     return np.unique(np.concatenate([times, np.array(extra, np.float64)]))
 
 
-def _light_contents(
-    project: Project, ev: Evaluator, role: LightRole, t: Float
-) -> list[LightContent | None]:
-    """The `role` light at each of `t`: of the clips playing then, the latest-starting one."""
-    clips: list[LightContent] = []
-    which, best = np.full(len(t), -1), np.full(len(t), -np.inf)
-    for clip in project.track("light").clips:
-        span, content = ev.schedule.clip_ranges.get(clip.id), clip.content
-        if span is None or not isinstance(content, LightContent) or content.role is not role:
-            continue
-        on = (span.start_s <= t) & (t < span.end_s) & (span.start_s >= best)
-        which[on], best[on] = len(clips), span.start_s
-        clips.append(content)
-    return [clips[i] if i >= 0 else None for i in which.tolist()]
-
-
-def _light_places(positions: Float, looks: Float) -> dict[LightRole, Float]:
-    """Each role's light position (N, 3) for cameras at `positions` filming `looks`, worked out
-    once per distinct camera (a shot without travel is one)."""
-    pairs = np.round(np.concatenate([positions, looks], axis=1), 9)
-    unique, back = np.unique(pairs, axis=0, return_inverse=True)
-    placed = [three_point_positions(tuple(u[:3]), tuple(u[3:])) for u in unique]
-    return {
-        role: np.array([placed[i][role] for i in range(len(unique))], np.float64)[back.ravel()]
-        for role in LightRole
-    }
-
-
-def sample_scene(
-    world: World, ev: Evaluator, project: Project, times: Float, travel: dict[str, Float]
-) -> None:
-    """The camera and the three-point lights, sampled on `times` with steps at cues."""
+def sample_scene(world: World, ev: Evaluator, project: Project, times: Float) -> None:
+    """The director's camera and three-point lights (studio.director.camera, as the preview
+    shows them), sampled on `times` with steps at cues."""
     t_cam = _with_cuts(times, _cut_times(project, ev, ("camera", "light"), world.duration_s))
-    # Travel was sampled on the frame grid: index it by frame.
-    positions, orientations, looks, fov = _cameras(
-        project, _shots(project, ev), t_cam, travel, world.fps, ev.schedule
-    )
-    world.camera_position = reduced(t_cam, positions)
-    world.camera_orientation = reduced(t_cam, orientations, 5)
-    world.field_of_view_rad = fov
-    if not project.track("light").clips:
-        return
-    places: dict[LightRole, Float] | None = None
-    for role in LightRole:
-        contents = _light_contents(project, ev, role, t_cam)
-        if not any(contents):
-            continue
-        places = places or _light_places(positions, looks)
-        colors = [c.color if c else (0.0, 0.0, 0.0) for c in contents]
-        levels = [[c.intensity if c else 0.0] for c in contents]
+    filming = SceneCamera(ev, world.aspect)
+    path = filming.over(t_cam)
+    world.camera_position = reduced(t_cam, path.position_m)
+    world.camera_orientation = reduced(t_cam, path.orientations(), 5)
+    world.field_of_view_rad = float(path.field_of_view_rad[0])
+    world.camera_field_of_view = reduced(t_cam, path.field_of_view_rad[:, None])
+    for light in filming.lights_over(t_cam, path):
         world.lights.append(
             LightWorld(
-                role,
-                reduced(t_cam, places[role]),
-                reduced(t_cam, np.array(colors)),
-                reduced(t_cam, np.array(levels)),
+                light.role,
+                reduced(t_cam, light.position_m),
+                reduced(t_cam, light.color),
+                reduced(t_cam, light.intensity[:, None]),
             )
         )
+
+
+def lens_runs(world: World) -> list[tuple[float, float, float]]:
+    """(start_s, end_s, field of view rad) of each stretch the camera keeps one lens: viewers
+    do not all change a bound Viewpoint's fieldOfView, so the writers give each lens its own
+    Viewpoint and bind it at its cuts."""
+    curve = world.camera_field_of_view
+    values = np.round(curve.values[:, 0], 4)
+    runs: list[tuple[float, float, float]] = []
+    start, current = 0.0, float(values[0])
+    for t, v in zip(curve.times[1:].tolist(), values[1:].tolist(), strict=True):
+        if v != current:
+            runs.append((start, t, current))
+            start, current = t, v
+    runs.append((start, world.duration_s, current))
+    return runs
+
+
+def lenses(world: World) -> list[float]:
+    """The distinct lenses (fields of view, rad) the camera uses, the first one's first."""
+    return list(dict.fromkeys(fov for _, _, fov in lens_runs(world)))
+
+
+def camera_def(k: int) -> str:
+    """The DEF name of the Viewpoint of the `k`-th lens (`Camera` for the first)."""
+    return "Camera" if k == 0 else f"Camera_lens{k + 1}"

@@ -1,8 +1,10 @@
-"""The face in VRML97: two IndexedFaceSets under skullbase at their rest points, and the
+"""The face in VRML97: two IndexedFaceSets under skullbase at their rest points, coloured per
+point (skin, lips, eyes through the display curve of studio.formats.world.looks), and the
 CoordinateInterpolators that morph them."""
 
 from __future__ import annotations
 
+from studio.formats.world import looks
 from studio.formats.world.records import Curve, HumanoidWorld
 from studio.formats.write.vrml97.text import Writer, num, rows, write_appearance
 
@@ -22,6 +24,10 @@ def write_face(w: Writer, h: HumanoidWorld) -> None:
         w.open(f"coord DEF {h.prefix}face_{part.name}_points Coordinate {{")
         w.block("point", rows(part.points.first.reshape(-1, 3)))
         w.close()
+        if len(part.colors):
+            w.open("color Color {")
+            w.block("color", rows(looks.shown_all(part.colors)))
+            w.close()
         w.block("coordIndex", (f"{a} {b} {c} -1," for a, b, c in part.triangles.tolist()))
         w.close()
         w.close()

@@ -4,15 +4,16 @@ instances whose geometry is drawn from the skeleton, and the interpolators of it
 from __future__ import annotations
 
 from studio import __version__
-from studio.formats.world.looks import body_parts
+from studio.engine.humanoid import Skeleton
+from studio.formats.world import looks
 from studio.formats.world.records import HumanoidWorld
 from studio.formats.write.vrml97.face import write_face
 from studio.formats.write.vrml97.text import (
     Writer,
     num,
     rotation_text,
+    write_appearance,
     write_interpolator,
-    write_shape,
 )
 
 SEGMENT_NAMES = {
@@ -48,14 +49,60 @@ def _joint(w: Writer, h: HumanoidWorld, j: int, kids: dict[int, list[int]]) -> N
     w.open(f"DEF {joint_def(h, j)}_segment Segment {{")
     w.line(f'name "{segment}"')
     w.open("children [")
-    for part in body_parts(sk, j):
-        write_shape(w, part, f"{h.prefix}skin")
+    shirt = looks.SHIRTS[h.index % len(looks.SHIRTS)]
+    names = looks.figure_looks(shirt)
+    for piece in looks.dress(sk, shirt):
+        if piece.joint == j:
+            write_piece(w, piece, sk, f"{h.prefix}{names[piece.color]}")
     if name == "skullbase":
         write_face(w, h)
     w.close("]")
     w.close()
     for k in kids.get(j, []):
         _joint(w, h, k, kids)
+    w.close("]")
+    w.close()
+
+
+def _unit(w: Writer, look: str, color: looks.Color, geometry: str, kind: str) -> None:
+    """A unit shape (ball, tube) in one look: DEF'd on its first use, USEd after."""
+    name = f"{look}_{kind}"
+    if name in w.defined:
+        w.line(f"children USE {name}")
+        return
+    w.defined.add(name)
+    w.open(f"children DEF {name} Shape {{")
+    write_appearance(w, look, color)
+    w.line(f"geometry {geometry}")
+    w.close()
+
+
+def write_piece(w: Writer, piece: looks.Piece, skeleton: Skeleton, look: str) -> None:
+    """One piece of the figure's dress (looks.dress) in its look, at rest in world axes: a
+    capsule as two half-balls and a tube between them, or a box."""
+    centre, rotation = looks.piece_pose(piece, skeleton)
+    rx, ry, rz, length = piece.scale_len
+    w.open("Transform {")
+    w.line(f"translation {num(centre)}")
+    if rotation[3] != 0.0:
+        w.line(f"rotation {num(rotation)}")
+    if piece.shape == "box":
+        w.open("children Shape {")
+        write_appearance(w, look, piece.color)
+        w.line(f"geometry Box {{ size {num([rx, ry, rz])} }}")
+        w.close()
+        w.close()
+        return
+    w.open("children [")
+    ends = [0.0, length] if length > 1e-4 else [0.0]
+    for y in ends:
+        w.open(f"Transform {{ translation 0 {num([y])} 0 scale {num([rx, ry, rz])}")
+        _unit(w, look, piece.color, "Sphere { radius 1 }", "ball")
+        w.close()
+    if length > 1e-4:
+        w.open(f"Transform {{ translation 0 {num([length / 2])} 0 scale {num([rx, length, rz])}")
+        _unit(w, look, piece.color, "Cylinder { radius 1 height 1 top FALSE bottom FALSE }", "tube")
+        w.close()
     w.close("]")
     w.close()
 

@@ -1,9 +1,10 @@
-"""The props in VRML97: a Transform at the prop's first place holding its parts, and the
+"""The props in VRML97: a Transform at the prop's first place holding its parts in the
+preview's colours (studio.formats.world.looks), and the
 Position/OrientationInterpolators of its path after a pick-up."""
 
 from __future__ import annotations
 
-from studio.formats.world.looks import looks, primitive_parts, turned
+from studio.formats.world.looks import looks, primitive_parts, prop_colour, turned
 from studio.formats.world.records import PropWorld, def_name
 from studio.formats.write.vrml97.text import (
     Writer,
@@ -25,7 +26,7 @@ def write_prop(w: Writer, p: PropWorld) -> None:
     for part, (look, color) in zip(
         primitive_parts(p.primitives), looks(pd, p.primitives), strict=True
     ):
-        write_shape(w, part, look, color)
+        write_shape(w, part, look, color or prop_colour(p.prop.kind))
     w.close("]")
     w.close()
 
