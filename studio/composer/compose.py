@@ -16,8 +16,8 @@ from studio.composer.plan import Block, Item
 from studio.composer.semantics import Interpreter
 from studio.core.ids import next_id, unique_id
 from studio.core.time import TimeExpr, TimeRange
-from studio.edit import AddCharacter, AddProp, AddRelation, InsertClip, Macro
-from studio.edit.base import Change, Command, change
+from studio.edit import AddCharacter, AddProp, AddRelation, InsertClip, Macro, SetMeta
+from studio.edit.base import Command
 from studio.edit.keys import SetKey
 from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.motion import LoopMode
@@ -38,36 +38,6 @@ LEAD_S = 0.3
 """How far a containing activity reaches past what happens during it ("while")."""
 WORDS_META = "composer.words."
 NARRATOR_ID = "narrator"
-
-
-class SetMeta(Command):
-    """Sets (or, with None, removes) one `Project.meta` entry."""
-
-    def __init__(self, key: str, value: str | None) -> None:
-        self.key, self.value = key, value
-        self._old: str | None = None
-
-    @property
-    def label(self) -> str:
-        return f"Set meta {self.key}"
-
-    def do(self, project: Project) -> Change:
-        if not isinstance(self.key, str) or not self.key.strip():
-            raise ValueError("a meta key cannot be empty")
-        self._old = project.meta.get(self.key)
-        _put(project.meta, self.key, self.value)
-        return change(structure=False)
-
-    def undo(self, project: Project) -> Change:
-        _put(project.meta, self.key, self._old)
-        return change()
-
-
-def _put(meta: dict[str, str], key: str, value: str | None) -> None:
-    if value is None:
-        meta.pop(key, None)
-    else:
-        meta[key] = value
 
 
 @dataclass(frozen=True)

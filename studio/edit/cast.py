@@ -6,6 +6,7 @@ import dataclasses
 import math
 from typing import Any, TypeVar
 
+from studio.core.ids import slug, unique_id
 from studio.edit.base import (
     Change,
     Command,
@@ -83,6 +84,16 @@ class AddCharacter(Command):
     def undo(self, project: Project) -> Change:
         _, _, tracks = project.remove_character(self.character.id)
         return change([self.character.id], [t.id for t in tracks], structure=True)
+
+
+def character_named(project: Project, name: str) -> tuple[str, list[Command]]:
+    """The id of the character `name` is the id or the name of, and no command; or, when the
+    project has none, a new id and the AddCharacter that brings that character in."""
+    for c in project.characters:
+        if name in (c.id, c.name):
+            return c.id, []
+    ident = unique_id(slug(name, "actor"), project.ids())
+    return ident, [AddCharacter(Character(ident, name))]
 
 
 class RemoveCharacter(Command):

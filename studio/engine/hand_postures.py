@@ -1,17 +1,6 @@
-"""CONFUCIUS' four hand postures for handling objects (Fig. 11), as finger rotations, either hand.
-
-studio/data/hand_postures.json gives each posture for the right hand: per finger joint an axis
-(x, y, z) in the right hand's rest frame, which at rest is the world's (the reference figure's
-arm hangs with the fingers pointing down, -Y, the palm towards the body, +X, and the thumb to the
-front, +Z), then an angle in degrees, right-handed. Fingers 2–5 flex (curl towards the palm)
-about +Z; a negative angle there straightens past flat. The thumb swings across the palm about
-+Y and bends about axes of its own, given per joint. Joints a posture leaves out stay at rest.
-
-Postures: index_pointing (attaches at index_distal_tip, e.g. pressing a button), grip and
-pincer_grip (metacarpal_pha2: a cup's handle, a small thing between thumb and index) and
-palm_push (metacarpal_pha5: furniture), plus open, the rest pose of the hand, which holds
-nothing. The left hand is the mirror image across the body's sagittal (YZ) plane: x -> -x, so a
-rotation (x, y, z, w) becomes (x, -y, -z, w).
+"""CONFUCIUS' four hand postures for handling objects (Fig. 11), as finger rotations, either hand:
+the right hand's from studio/data/hand_postures.json, the left one its mirror image. The file's
+axes and angles, and the site each posture attaches at, are in docs/props.md ("Hand postures").
 """
 
 from __future__ import annotations

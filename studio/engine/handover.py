@@ -1,17 +1,7 @@
 """Handing a prop over: where giver and receiver stand and when the receiver starts, so that the
-receive's grip meets the give's release point at the moment the give lets go.
-
-Both points come from forward kinematics of the library motions on the two figures: the give's
-grip site at its release (`GRASP_EVENTS`), the receive's at its attach, each in its own figure's
-frame (from the ground point it starts on, +Z ahead, +X its left). Stood face to face on one line,
-the two points meet along it when the figures are the sum of the two reaches apart; what is left
-is their difference across the line (the giver's right hand is on the receiver's left) and in
-height, which differs with the figures' sizes.
-
-A placed figure turns about the vertical through its HumanoidRoot centre, 2.8 cm ahead of its
-ground point, so the reaches are measured from there; that axis lies as far ahead at every body
-scale (a scale keeps the ground point under the root), so the distance between the axes is the
-distance between the two characters' positions.
+receive's grip meets the give's release point at the moment the give lets go. How the two
+reaches are measured and what the plan gives for two reference figures: docs/motions.md
+("Handing a prop over").
 """
 
 from __future__ import annotations

@@ -1,22 +1,7 @@
 """Where each prop is at a time: at its place, in a hand after a pick-up, where it was let go.
 
-A body clip whose `prop` names a prop acts on it. `GRASP_EVENTS` says, per library animation,
-at which fraction of the clip the hand takes the prop (`attach`: pick_up, take, receive, and
-drink, which lifts a cup it was given) or lets it go (`release`: put_down, put_on, give, throw).
-From an attach on, the prop is a `HeldProp` on the hand site of the posture its catalogue entry
-names for the purpose, keeping the turn it had relative to the hand. Props the catalogue does
-not know are held at the hand site as they are. `prop_places` says who holds each prop.
-
-A give (or a throw) leaves the prop where the hand let go; a hand-over is the receiver's own
-clip on the prop, a `receive` attaching it a moment later from there (studio.engine.handover
-times the two). An attach takes the prop from wherever it is, out of another hand too, and only
-the hand holding a prop can let it go, so a receive that comes early keeps it. A set-down
-(`SET_DOWN`: put_down, put_on) lets it come to rest upright, keeping its heading, on what is
-under it: the highest flat top (`PropEntry.top_surface`, a table's top) of a prop lying there
-whose footprint, grown by `SUPPORT_MARGIN_M`, holds the prop's base and whose top is no more
-than `SUPPORT_TOLERANCE_M` above it, clamped inside that footprint; else the floor. It rests
-there from the moment of release on (a cup put_on lets go within a few mm of a table's top, and the
-squat of put_down within a millimetre of the floor).
+The grasp events, who may take a prop from whom, and where a set-down comes to rest are in
+docs/props.md ("Where each prop is").
 """
 
 from __future__ import annotations

@@ -1,36 +1,6 @@
-"""The prop catalogue (CONFUCIUS §4.4) and placing props at a virtual human's space sites (§4.3).
-
-studio/data/props.json holds one entry per kind of prop:
-
-- ``class``: "small" (handled: cup, ball), "big" (source or goal of an action: table, desk) or
-  "stage" (a set the scene plays in: kitchen, garden, house), as `PropClass` spells them.
-- ``set`` (stage props only): "interior" (a room open at its front: kitchen, office) or
-  "exterior" (a garden, a street, or a building seen from outside: house); docs/sets.md.
-- ``geometry``: what an exporter or renderer draws, a list of primitives ``{"shape": "box" |
-  "cylinder" | "sphere", "size": [x, y, z], "offset": [x, y, z]}`` in metres. ``size`` is the
-  primitive's extent along each axis (a cylinder stands on Y with diameter ``size[0]``; a
-  sphere's diameter is ``size[0]``), ``offset`` its centre. Optional: ``color`` [r, g, b]
-  (0..1; drawn in the prop's default colour without), and ``part``, "floor", "wall" or
-  "fixture" (a set's floor it is walked on, the walls that bound it, what stands in it).
-- ``space_sites``: x_front, x_back, x_left, x_right, x_on, x_under and, where the prop has an
-  inside, x_in, as positions. x_front etc. lie on the floor where a figure (or another prop)
-  would stand beside the prop; x_on is the top surface; x_under the floor beneath it. A set
-  also has x_door (just inside its doorway) and x_outside (about 1.2 m beyond the doorway,
-  outside the set), and its x_in is the middle of its floor.
-- ``grasp_sites`` (name → position) and ``grasps``, the site–purpose pairs: each names a grasp
-  site, a purpose ("pick_up", "open", "push", ...), the hand posture of
-  studio/data/hand_postures.json it takes, and the ``approach`` space site the actor stands at
-  first (x_front unless given). Stage props have none.
-- ``user_side`` (x_front unless given): the side a figure uses the prop from, the side that
-  turns towards a character when the prop is placed beside it. A desk's user sits at its
-  x_back, where its drawer opens to (the paper's Fig. 10).
-
-Everything is in the prop's own frame: Y up, front = +Z, +X the prop's left (as a figure's),
-origin on the floor under its centre; `rest_transform` places that frame in the world, turned
-by the prop's `heading_deg`. A prop's `top_surface` is the flat top of the box or cylinder its
-x_on lies on (a table's top, a chair's seat): where a prop put on it comes to rest.
-``hypernyms`` maps kinds the catalogue lacks ("glass")
-to kinds it has ("cup"), as the paper uses WordNet's hypernymy to reuse a cup's grasp for a mug.
+"""The prop catalogue (CONFUCIUS §4.4, studio/data/props.json) and placing props at a virtual
+human's space sites (§4.3). docs/props.md describes every field of a catalogue entry and the
+prop's own frame (Y up, front +Z, origin on the floor under its centre).
 """
 
 from __future__ import annotations

@@ -1,19 +1,7 @@
 """Where a taking motion's hand closes, so that a prop the story has not placed yet can stand
 exactly there: the cup "John picked up" from the table he walked to goes where `take` grips.
-
-Everything is in the figure's frame from the ground point it starts on (+Z ahead, +X its left,
-Y up), found by forward kinematics of the motion played alone, as the engine plays it;
-`figure_frame` places that frame in the world as the evaluator places the figure: a placed
-figure turns about the vertical through its HumanoidRoot centre, 2.8 cm ahead of its ground
-point, so turning by the heading about the ground point instead would miss the hand by up to
-5.5 cm.
-
-The hand closes on the prop's grasp site for "pick_up" (a cup's handle), and the prop's body
-belongs on the palm's side of the grip, so `take_heading_deg` turns that site towards the hand:
-a cup, whose handle is on its right (-X of its frame), stands turned 26° to the figure's right,
-its handle pointing back towards the right hand. `take_placement` gives the whole transform:
-turned so, its grasp site on `take_point`; `figure_frame(...).compose(take_placement(...))` is
-the prop's place in the world.
+The frames, the heading that turns the handle to the hand, and the numbers for the reference
+figure are in docs/motions.md ("Taking a prop from a table").
 """
 
 from __future__ import annotations

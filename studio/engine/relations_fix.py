@@ -1,30 +1,7 @@
-"""Relations made to hold again once clips have their real lengths: `enforce_relations` plans,
-against a schedule resolved with synthesised speech, the one Macro of edits that moves and
-resizes the clips tied to each line of speech until every relation holds, and names the ones
-it cannot keep. Nothing here changes a project (studio.engine.temporal's planner does the work).
-
-Why edits rather than references: EML can tie a start to a line (its `timeId`, or a `tm` marker
-after its last word) but not a length (`duration` is a clock value), and the relation itself says
-which clip is the longer ("wave during s1"); so a line that gets longer or shorter than its
-estimate can break any relation with it, and only moving and resizing the partners mends them.
-
-The policy:
-
-* Relations that hold are left alone, and so are clips tied to nothing that moves: when every
-  relation holds the Macro is empty (speaking a project twice changes nothing).
-* Of a broken relation whose clips are both still free, one stays: the line of speech (it starts
-  where it was cued and lasts as long as its words), else the clip that starts first. From it
-  the planner places the partners outward through the relations, translating each the least
-  that keeps its relations, as when a clip is moved.
-* A relation that needs its clip of another length than it has (equals; during, starts and
-  finishes, which need it shorter; contains, started_by and finished_by, longer) resizes a clip
-  that has a duration of its own: to the partner's length for equals, else to the partner's
-  length with `FIT_LEAD_S` to spare at each free end (at most a quarter of the partner's length
-  when shorter). A walk or a wave (a motion that cycles or repeats) then plays the whole
-  passes nearest its old pace, a bow (once only) one pass; a body clip's speed changes so its
-  motion fills each pass (as makeEquals does). A line of speech is never resized.
-* Finally the edits are applied to a copy, resolved again with the same speech, and every
-  relation that still does not hold is reported.
+"""Relations made to hold again once clips have their real lengths: `enforce_relations` plans the
+one Macro that moves and resizes the clips tied to each line of speech until every relation
+holds, and names the ones it cannot keep (studio.engine.temporal's planner does the work; the
+policy, and why edits rather than references, are in docs/relations.md).
 """
 
 from __future__ import annotations

@@ -1,34 +1,7 @@
 """H-Anim Sites on the body and the space sites around it (CONFUCIUS §4.3), posed or at rest.
 
-Body sites come from the H-Anim reference figure (studio/data/hanim_skeleton.json). The paper
-names eight of them for handling small props; the figure spells some differently:
-
-=====================  ======================  ==============  =============================
-paper                  reference figure        parent (LOA2)   use (paper)
-=====================  ======================  ==============  =============================
-l/r_metacarpal_pha2    l/r_metacarpal_pha2_pt  l/r_wrist       grip, pincer grip
-l/r_metacarpal_pha5    l/r_metacarpal_pha5_pt  l/r_wrist       palm push
-l/r_index_distal_tip   l/r_index_distal_tip    l/r_index3      index pointing
-hanim skull tip        skull_tip               skullbase       headdress; stands in for x_top
-l/r_forefoot tip       l/r_forefoot_tip        l/r_metatarsal  kicking
-=====================  ======================  ==============  =============================
-
-A site whose parent joint a skeleton lacks (an LOA1 body has no fingers) rides on the nearest
-ancestor it has: l_index_distal_tip on l_wrist, l_forefoot_tip on l_midtarsal.
-
-Space sites mark where props go around the figure. The paper gives no distances; these follow
-the figure (height 1.75 m), measured from the ground point under the HumanoidRoot in the
-figure's own directions (+Z front, +X its left), and lie on the floor so a prop whose origin is
-its base stands there:
-
-- x_front, x_back, x_left, x_right: 0.6 m away (about arm's reach from the trunk), for big
-  props (a table, a chair); x_bottom: the ground point itself.
-- x_far_front, x_far_back, x_far_left, x_far_right: 3.0 m away, for stage props (a house);
-  x_far_top: 3.0 m above the ground point.
-
-They scale with the skeleton and follow the root's position on the floor and its heading (turn
-about Y) but not its height, pitch or roll, so a prop set beside a walking or sitting figure
-stays on the floor rather than swaying with the pelvis.
+The paper's sites as the reference figure spells them, and the space sites' distances and how
+they follow the figure, are in docs/props.md ("Sites and space sites").
 """
 
 from __future__ import annotations

@@ -1,31 +1,7 @@
 """Allen relations kept as constraints when clips move, Campos et al.'s operations (makeMeets,
-makeStarts, makeFinishes, makeEquals) and CONFUCIUS' iteration (`[ ]_R`, "re-"), as edit commands.
-
-Nothing here changes a project: each function plans against the resolved schedule and returns a
-`Macro`, so one undo reverts a move and every clip the relations dragged along with it.
-
-The policy of `solve_move` (the operations and `repeat` use the same planner):
-
-* The clip the user moved stays where it was put. Then, outward through the relations (breadth
-  first), each other clip is placed against the clips already placed; a clip is placed at most
-  once, so cycles of relations terminate.
-* Relations that tie endpoints together (meets/met_by, starts/started_by, finishes/finished_by,
-  equals) give the partner one place: it is translated so the endpoints stay together, its
-  length kept. For equals between clips whose lengths differ, the partner's duration is set too
-  where it has one (speech lasts as long as its words: that is reported).
-* Relations that only order (precedes/preceded_by) or nest (overlaps/overlapped_by,
-  during/contains) move the partner only when the move broke them, by the smallest shift that
-  restores them, less `MARGIN_S`, so that the result is that relation and not its boundary case
-  (precedes, not meets). Content too long for its container is reported, not moved.
-* Where one clip's relations contradict each other, those that tie endpoints win, then the others
-  in the project's order; the rest are reported.
-* A clip whose start refers to a time id (`t1-0.1s`) moves with that time, as the schedule makes
-  it; where a relation needs it elsewhere, its offset changes instead.
-* Finally the plan is applied to a copy, resolved again, and every relation that does not hold is
-  reported (the schedule's warnings tell the timeline the same).
-
-When a line of speech gets its real length, studio.engine.relations_fix uses the same planner,
-with a policy of its own for lengths, to make the relations hold again.
+makeStarts, makeFinishes, makeEquals) and CONFUCIUS' iteration (`[ ]_R`, "re-"), as edit
+commands: each plans against the resolved schedule and returns one `Macro`, never changing the
+project. The planner's policy (who stays, who moves and by how much): docs/relations.md.
 """
 
 from __future__ import annotations

@@ -1,14 +1,6 @@
-"""The EML paper's co-articulation model, turned into viseme keys for a character's track.
-
-For each phoneme that shows a viseme the face moves, from the phoneme's start to its middle,
-towards that viseme's full amplitude; from the middle on it moves towards the next viseme when
-the next one follows without a pause, and back to neutral by the phoneme's end before silence
-(`SIL`, a pause, or the end of the line). Phonemes without a viseme of their own (the minimal
-set's consonants) make no keys: the transition between their neighbours runs across them.
-
-Each viseme's keys are its own curve (studio.engine.face_keys): linear between keys, 0 before
-the first, the last value held after. So at every instant at most two visemes are non-zero,
-the one fading out and the one fading in, and their weights add up to the amplitude.
+"""The EML paper's co-articulation model, turned into viseme keys for a character's track: each
+voiced phoneme moves the face towards its viseme and on to the next, or back to neutral before
+silence (docs/face.md, "Co-articulation", with a worked example).
 """
 
 from __future__ import annotations

@@ -1,16 +1,6 @@
 """Group parameters of the face: visemes and expressions as weights over atomic parameters, and
-the rule that mixes a mouth that speaks with a face that feels.
-
-Atomic parameters (studio.face.model) belong to one of three parts of the face:
-
-- `upper_face` (brows, lids, gaze, cheeks, nose): from expressions only.
-- `mouth` (jaw and lip opening or closure): the viseme owns it while it speaks. With `s` the
-  speech activity (the sum of the viseme weights, at most 1), the value is
-  `viseme + (1 - s) * expression`: a smile cannot close an open "a", and a surprised jaw
-  drop gives way to "p b m", yet without speech the expression has the mouth to itself.
-- `lip_shape` (corners, stretch, pucker): the sum, so a smile stays on a talking mouth.
-
-Each value is then clipped to 0..1.
+the rule that mixes a mouth that speaks with a face that feels (per face region; the rule is in
+docs/face.md, "How visemes and expressions combine").
 """
 
 from __future__ import annotations
@@ -28,7 +18,9 @@ from studio.model.kinds import Expression
 Floats = npt.NDArray[np.float64]
 
 
-class FacePart(StrEnum):
+class FaceRegion(StrEnum):
+    """The region of the face an atomic parameter of the face model moves."""
+
     UPPER_FACE = "upper_face"
     MOUTH = "mouth"
     LIP_SHAPE = "lip_shape"
@@ -55,10 +47,10 @@ _UPPER = [
 _MOUTH = ["jaw_open", "upper_lip_raise", "lower_lip_depress", "lips_press", "lower_lip_tuck"]
 _LIPS = [*_sided("lip_corner_pull"), *_sided("lip_corner_depress"), "lip_stretch", "lip_pucker"]
 
-ATOMIC_PARTS: dict[str, FacePart] = {
-    **{n: FacePart.UPPER_FACE for n in _UPPER},
-    **{n: FacePart.MOUTH for n in _MOUTH},
-    **{n: FacePart.LIP_SHAPE for n in _LIPS},
+ATOMIC_PARTS: dict[str, FaceRegion] = {
+    **{n: FaceRegion.UPPER_FACE for n in _UPPER},
+    **{n: FaceRegion.MOUTH for n in _MOUTH},
+    **{n: FaceRegion.LIP_SHAPE for n in _LIPS},
 }
 """Every atomic parameter of the face model and the part of the face it moves."""
 
@@ -183,7 +175,7 @@ def combine(
     expression_weights: Mapping[str, float],
     viseme_poses: Mapping[str, Pose],
     expression_poses: Mapping[str, Pose] | None = None,
-    parts: Mapping[str, FacePart] = ATOMIC_PARTS,
+    parts: Mapping[str, FaceRegion] = ATOMIC_PARTS,
 ) -> dict[str, float]:
     """The atomic parameters (0..1) of a face that shows these visemes and expressions.
 
@@ -197,9 +189,9 @@ def combine(
     out: dict[str, float] = {}
     for param, part in parts.items():
         ve, ee = v.get(param, 0.0), e.get(param, 0.0)
-        if part is FacePart.UPPER_FACE:
+        if part is FaceRegion.UPPER_FACE:
             value = ee
-        elif part is FacePart.MOUTH:
+        elif part is FaceRegion.MOUTH:
             value = ve + (1.0 - speaking) * ee
         else:
             value = ve + ee

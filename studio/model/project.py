@@ -27,9 +27,6 @@ from studio.model.kinds import (
     VisemeSet,
 )
 
-SCHEMA_VERSION = 1
-"""The EML dialect version this studio writes (`<eml version="1">`)."""
-
 
 @dataclass
 class Character:

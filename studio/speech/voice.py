@@ -15,16 +15,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from studio.core.errors import UsageError
-from studio.core.ids import slug, unique_id
 from studio.core.time import TimeExpr
-from studio.edit.base import Command, Macro
-from studio.edit.cast import AddCharacter
+from studio.edit.base import Macro
+from studio.edit.cast import character_named
 from studio.edit.clips import InsertClip
 from studio.edit.structure import SetMeta
 from studio.model.content import SpeechContent
 from studio.model.kinds import TrackKind
 from studio.model.markup import Markup, layout
-from studio.model.project import Character, Clip, Project, track_id
+from studio.model.project import Clip, Project, track_id
 from studio.model.schedule import resolve
 from studio.speech.alignment import (
     Alignment,
@@ -80,14 +79,6 @@ def align_recording(samples: Samples, text: str | None) -> tuple[Alignment, str,
         return guess, text, [note]
 
 
-def _character(project: Project, name: str) -> tuple[str, list[Command]]:
-    for c in project.characters:
-        if name in (c.id, c.name):
-            return c.id, []
-    ident = unique_id(slug(name, "actor"), project.ids())
-    return ident, [AddCharacter(Character(ident, name))]
-
-
 def _lane_end_s(project: Project, speech_track: str) -> float:
     """Where the lane's last line ends (project seconds), 0 for an empty or new lane."""
     recorded, _ = recorded_results(project)
@@ -114,7 +105,7 @@ def voice_commands(
     from studio.face.lipsync import lipsync_commands
 
     samples, rate = read_audio(take)
-    char_id, commands = _character(project, character)
+    char_id, commands = character_named(project, character)
     lane = track_id(TrackKind.SPEECH, char_id, None)
     start_s = _lane_end_s(project, lane) if at_s is None else at_s
     clip_id = project.new_clip_id(TrackKind.SPEECH)

@@ -9,10 +9,11 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from studio.face.expressions import ATOMIC_PARTS, VISEME_POSES, FacePart
-from studio.face.model import FaceLod, FaceModel, build_face_model_data, face_model
+from studio.face.expressions import ATOMIC_PARTS, VISEME_POSES, FaceRegion
+from studio.face.model import FaceLod, FaceModel, face_model
 from studio.face.visemes import VISEME_TABLES
 from studio.model.kinds import Expression
+from tools.make_face_model import build_face_model_data, dumps_face_model
 
 Pose = dict[str, float]
 
@@ -66,6 +67,12 @@ def test_the_stored_json_is_what_the_generator_builds() -> None:
     for name, a in built["atomic"].items():
         assert stored["atomic"][name]["indices"] == a["indices"], name
         assert np.allclose(stored["atomic"][name]["offsets"], a["offsets"], atol=2e-5), name
+
+
+def test_the_tool_writes_the_stored_file_byte_for_byte() -> None:
+    # The data is built by tools/make_face_model.py, never at run time: the studio only reads it.
+    text = resources.files("studio.data").joinpath("face_model.json").read_text("utf-8")
+    assert dumps_face_model(build_face_model_data()) == text
 
 
 def test_every_viseme_of_every_set_and_every_expression_has_a_pose(face: FaceModel) -> None:
@@ -146,7 +153,7 @@ def test_speech_closes_the_lips_for_p_b_m_even_when_surprised(face: FaceModel) -
 
 
 def test_visemes_never_move_the_brows_or_eyes(face: FaceModel) -> None:
-    upper = [n for n, p in ATOMIC_PARTS.items() if p is FacePart.UPPER_FACE]
+    upper = [n for n, p in ATOMIC_PARTS.items() if p is FaceRegion.UPPER_FACE]
     for set_name, poses in VISEME_POSES.items():
         for viseme in poses:
             params = face.parameters({viseme: 1.0}, {}, set_name)

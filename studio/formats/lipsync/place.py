@@ -14,10 +14,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from studio.core.errors import InputError
-from studio.core.ids import slug, unique_id
 from studio.core.time import TimeExpr, TimeRange
 from studio.edit.base import Command, Macro
-from studio.edit.cast import AddCharacter
+from studio.edit.cast import character_named
 from studio.edit.clips import InsertClip
 from studio.edit.keys import RemoveKey, SetKey
 from studio.edit.structure import SetMeta
@@ -28,7 +27,7 @@ from studio.formats.lipsync.mouths import Cue, rhubarb_cues, timing_of
 from studio.model.content import SpeechContent
 from studio.model.kinds import TrackKind
 from studio.model.markup import Markup
-from studio.model.project import Character, Clip, Project, VisemeKey, track_id
+from studio.model.project import Clip, Project, VisemeKey, track_id
 from studio.model.schedule import Schedule
 from studio.model.speech_timing import SpeechTiming
 from studio.speech.project_speech import ProjectSpeech
@@ -40,14 +39,6 @@ class Placed:
     macro: Macro
     cues: int
     warnings: tuple[str, ...]
-
-
-def _character(project: Project, name: str) -> tuple[str, list[Command]]:
-    for c in project.characters:
-        if name in (c.id, c.name):
-            return c.id, []
-    ident = unique_id(slug(name, "actor"), project.ids())
-    return ident, [AddCharacter(Character(ident, name))]
 
 
 def viseme_commands(
@@ -91,7 +82,7 @@ def import_lipsync(
     """The edit that puts the lip-sync file `path` on `character`'s lanes from `at_s` (0)."""
     cues, pgo = read_cues(path, fps)
     start_s = at_s or 0.0
-    char_id, commands = _character(project, character)
+    char_id, commands = character_named(project, character)
     words = tuple(pgo.voices[0].words) if pgo is not None else ()
     timing, warnings = timing_of(cues, words, f"imported {path.suffix.lstrip('.')}")
     if pgo is not None:
