@@ -33,6 +33,8 @@ MODULES = (
     "render",
     "timeline",
     "voice",
+    "viewer",
+    "fuzz",
 )
 TIMEOUT_S = 600
 NUMBER = re.compile(r"(-?\d+(?:\.\d+)?)\s*(ms|s|fps|x|%)?")

@@ -8,7 +8,10 @@ cd "$(dirname "$0")/.."
 mapfile -t wanted < <(grep -v '^\s*#' packaging/debian-packages.txt | sed '/^\s*$/d')
 missing=()
 for pkg in "${wanted[@]}"; do
-  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || missing+=("$pkg")
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" && continue
+  # NodeSource's nodejs carries its own npm (and conflicts with Debian's): any npm will do.
+  [ "$pkg" = npm ] && command -v npm >/dev/null && continue
+  missing+=("$pkg")
 done
 
 if ((${#missing[@]})); then
@@ -29,4 +32,17 @@ if [ ! -x .venv/bin/python ]; then
   "$python" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test]'
+
+# X3DOM, the X3D browser the web page export ships (studio export --html): into the folder the
+# studio looks in (studio/formats/write/html: STUDIO_X3DOM overrides it).
+x3dom=x3dom@1.8.3
+npm_dir=.venv/share/studio/npm
+if [ -f "$npm_dir/node_modules/x3dom/x3dom.js" ] && grep -q '"version": "1.8.3"' "$npm_dir/node_modules/x3dom/package.json"; then
+  :
+elif command -v npm >/dev/null; then
+  echo "setup: installing $x3dom (npm) into $npm_dir"
+  npm install --prefix "$npm_dir" --no-audit --no-fund --silent "$x3dom"
+else
+  echo "setup: npm is missing, so the web page export (--html) is not installed" >&2
+fi
 echo "setup: done (.venv/bin/studio is ready)"

@@ -21,6 +21,8 @@ MODULES = [
     "render",
     "timeline",
     "voice",
+    "viewer",
+    "fuzz",
 ]
 
 

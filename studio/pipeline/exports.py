@@ -1,5 +1,5 @@
 """Exporting a saved project into the formats of `EXPORTERS` (VRML97 world, X3D, BML, a MOHO
-lip-sync switch file), all from one load, written all or nothing, with the warnings a user
+lip-sync switch file, a web page that plays the scene), all from one load, written all or nothing, with the warnings a user
 should read.
 
 `studio export` prints what this returns; the studio window runs it off the GUI thread and
@@ -50,6 +50,7 @@ class ExportRequest:
     bml: Path | None = None
     bml_target: str = BML_TARGETS[0]
     dat: Path | None = None
+    html: Path | None = None
     character: str | None = None
     """Whose speech the .dat switch file holds (None: the first character)."""
     fps: float = 30.0
@@ -93,6 +94,11 @@ class ExportSources:
     schedule: Schedule
     warn: Callable[[str], None]
     _world: World | None = None
+    world_folder: Path | None = None
+    """The folder the world's sound urls are relative to, once it is sampled."""
+    beside: list[tuple[Path, bytes]] = field(default_factory=list)
+    """Files a writer ships beside its own (the VRML97 world's PROTO file, the web page's
+    scripts and audio), written with the rest, all or nothing."""
 
     def world(self, out: Path) -> World:
         """The world sampled at the request's frame rate; its sound urls are relative to `out`
@@ -102,6 +108,7 @@ class ExportSources:
 
             ev = evaluator_for(self.result, self.schedule)
             self._world = build_world(ev, self.source, out, self.request.fps)
+            self.world_folder = out.parent
             for message in self._world.warnings:
                 self.warn(message)
         return self._world
@@ -109,7 +116,9 @@ class ExportSources:
 
 def _vrml(sources: ExportSources, out: Path) -> bytes:
     from studio.formats.write.vrml97 import vrml_bytes
+    from studio.formats.write.vrml97.protos import PROTO_FILE, PROTO_LIBRARY
 
+    sources.beside.append((out.parent / PROTO_FILE, PROTO_LIBRARY.encode("utf-8")))
     return vrml_bytes(sources.world(out))
 
 
@@ -133,6 +142,16 @@ def _dat(sources: ExportSources, out: Path) -> bytes:
 
     s = sources
     return moho_switch_bytes(s.result.project, s.speech, s.schedule, s.request.character)
+
+
+def _html(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.write.html import web_page
+
+    world = sources.world(out)
+    assert sources.world_folder is not None
+    page = web_page(world, sources.world_folder, out)
+    sources.beside += page.beside
+    return page.html
 
 
 @dataclass(frozen=True)
@@ -160,7 +179,10 @@ EXPORTERS: tuple[Exporter, ...] = (
     Exporter(
         "dat", ".dat", "MOHO lip-sync", "One speaker's mouth shapes per frame (Papagayo)", _dat
     ),
-    # A new format is one more row here and its path field on ExportRequest (--html is next).
+    Exporter(
+        "html", ".html", "Web page", "A page that plays the scene in a browser, offline", _html
+    ),
+    # A new format is one more row here and its path field on ExportRequest.
 )
 """Every export format, in the order the files are written, listed and offered."""
 
@@ -242,6 +264,10 @@ def export_project(
             outputs.append((out, e.write(sources, out)))
             check()
     for path, data in outputs:
+        _write(path, data)
+        report.written.append((path, len(data)))
+    for path, data in dict(sources.beside).items():
+        path.parent.mkdir(exist_ok=True)  # a page's NAME.files/ folder
         _write(path, data)
         report.written.append((path, len(data)))
     return report

@@ -9,6 +9,7 @@ import pytest
 
 from studio.cli import main
 from studio.core.errors import UsageError
+from studio.formats.write.vrml97.protos import PROTO_FILE
 from studio.pipeline.exports import ExportCancelled, ExportRequest, export_project
 from tests.formats.test_vrml_export import EXAMPLES
 
@@ -25,7 +26,8 @@ def test_every_format_from_one_export(tmp_path: Path) -> None:
         fps=25.0,
     )
     report = export_project(HELLO, request)
-    assert [p for p, _n in report.written] == request.targets()
+    written = [p for p, _n in report.written]
+    assert written == [*request.targets(), tmp_path / PROTO_FILE]  # the world's PROTOs beside it
     for path, size in report.written:
         assert path.stat().st_size == size > 0
     assert (tmp_path / "h.wrl").read_bytes().startswith(b"#VRML V2.0 utf8")

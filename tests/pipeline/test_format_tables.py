@@ -12,6 +12,7 @@ import pytest
 
 from studio.cli import main
 from studio.core.errors import UsageError
+from studio.formats.write.vrml97.protos import PROTO_FILE
 from studio.pipeline.exports import BML_TARGETS, EXPORTERS
 from studio.pipeline.motion_import import (
     IMPORTERS,
@@ -34,7 +35,10 @@ def test_any_one_export_format_alone_is_enough(name: str, tmp_path: Path) -> Non
     e = next(e for e in EXPORTERS if e.name == name)
     out = tmp_path / f"hello{e.suffix}"
     assert main(["export", str(EXAMPLES / "hello_world.eml"), f"--{name}", str(out)]) == 0
-    assert [p.name for p in tmp_path.iterdir()] == [out.name] and out.stat().st_size > 0
+    # and only what it ships beside: the VRML97 world's PROTO file, the web page's folder
+    beside = {PROTO_FILE, f"{out.stem}.files"}
+    assert out.name in {p.name for p in tmp_path.iterdir()} and out.stat().st_size > 0
+    assert {p.name for p in tmp_path.iterdir()} - {out.name} <= beside
 
 
 def test_the_export_flags_and_bml_targets_come_from_the_tables() -> None:

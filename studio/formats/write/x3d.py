@@ -12,17 +12,11 @@ from lxml import etree
 
 from studio import __version__
 from studio.engine import quaternion as quat
-from studio.formats.world.looks import (
-    PROP_COLOR,
-    SKIN,
-    SKY_COLOR,
-    Part,
-    body_parts,
-    looks,
-    primitive_parts,
-    turned,
-)
+from studio.engine.humanoid import Skeleton
+from studio.formats.world import looks as look
+from studio.formats.world.looks import Part, looks, primitive_parts, turned
 from studio.formats.world.records import Curve, HumanoidWorld, PropWorld, World, def_name
+from studio.formats.world.scene import camera_def, lens_runs, lenses
 from studio.formats.write.vrml97.text import num, rotation_text
 
 Element = etree._Element
@@ -45,10 +39,46 @@ class _Doc:
             etree.SubElement(shape, "Appearance", USE=name)
             return
         self.defined.add(name)
-        if color is None:
-            color = PROP_COLOR if name.startswith("prop_") else SKIN
-        look = etree.SubElement(shape, "Appearance", DEF=name)
-        etree.SubElement(look, "Material", diffuseColor=num(color))
+        appearance = etree.SubElement(shape, "Appearance", DEF=name)
+        fields = look.material(color or look.SKIN)
+        etree.SubElement(appearance, "Material", {k: num(v) for k, v in fields.items()})
+
+    def unit(
+        self, parent: Element, name: str, color: look.Color, kind: str, **geometry: str
+    ) -> None:
+        """A unit shape (ball, tube) in one look: DEF'd on its first use, USEd after."""
+        if f"{name}_{kind}" in self.defined:
+            etree.SubElement(parent, "Shape", USE=f"{name}_{kind}")
+            return
+        self.defined.add(f"{name}_{kind}")
+        shape = etree.SubElement(parent, "Shape", DEF=f"{name}_{kind}")
+        self.appearance(shape, name, color)
+        tag = "Sphere" if kind == "ball" else "Cylinder"
+        etree.SubElement(shape, tag, geometry)
+
+    def piece(self, parent: Element, piece: look.Piece, skeleton: Skeleton, name: str) -> None:
+        """One piece of the figure's dress (looks.dress): two half-balls and a tube, or a box."""
+        centre, rotation = look.piece_pose(piece, skeleton)
+        rx, ry, rz, length = piece.scale_len
+        t = etree.SubElement(parent, "Transform", translation=num(centre))
+        if rotation[3] != 0.0:
+            t.set("rotation", num(rotation))
+        if piece.shape == "box":
+            shape = etree.SubElement(t, "Shape")
+            self.appearance(shape, name, piece.color)
+            etree.SubElement(shape, "Box", size=num([rx, ry, rz]))
+            return
+        for y in [0.0, length] if length > 1e-4 else [0.0]:
+            end = etree.SubElement(
+                t, "Transform", translation=f"0 {num([y])} 0", scale=num([rx, ry, rz])
+            )
+            self.unit(end, name, piece.color, "ball", radius="1")
+        if length > 1e-4:
+            tube = etree.SubElement(
+                t, "Transform", translation=f"0 {num([length / 2])} 0", scale=num([rx, length, rz])
+            )
+            self.unit(tube, name, piece.color, "tube", radius="1", height="1", top="false",
+                      bottom="false")  # fmt: skip
 
     def part(
         self,
@@ -101,6 +131,8 @@ def _face(doc: _Doc, parent: Element, h: HumanoidWorld) -> None:
         doc.appearance(shape, f"{h.prefix}skin")
         index = " ".join(f"{a} {b} {c} -1" for a, b, c in part.triangles.tolist())
         faces = etree.SubElement(shape, "IndexedFaceSet", creaseAngle="1.2", coordIndex=index)
+        if len(part.colors):
+            etree.SubElement(faces, "Color", color=_values(look.shown_all(part.colors)))
         etree.SubElement(
             faces,
             "Coordinate",
@@ -125,8 +157,11 @@ def _joint(
     segment = etree.SubElement(
         joint, "HAnimSegment", DEF=f"{_joint_def(h, j)}_segment", name=f"{sk.names_2_0[j]}_segment"
     )
-    for part in body_parts(sk, j):
-        doc.part(segment, part, f"{h.prefix}skin")
+    shirt = look.SHIRTS[h.index % len(look.SHIRTS)]
+    names = look.figure_looks(shirt)
+    for piece in look.dress(sk, shirt):
+        if piece.joint == j:
+            doc.piece(segment, piece, sk, f"{h.prefix}{names[piece.color]}")
     if sk.names[j] == "skullbase":
         _face(doc, segment, h)
     for k in kids.get(j, []):
@@ -160,10 +195,10 @@ def _prop(doc: _Doc, scene: Element, p: PropWorld) -> None:
     t = etree.SubElement(scene, "Transform", DEF=pd, translation=num(p.translation.first))
     if turned(p):
         t.set("rotation", rotation_text(p.rotation.first))
-    for part, (look, color) in zip(
+    for part, (name, color) in zip(
         primitive_parts(p.primitives), looks(pd, p.primitives), strict=True
     ):
-        doc.part(t, part, look, color)
+        doc.part(t, part, name, color or look.prop_colour(p.prop.kind))
 
 
 def _environment(scene: Element, world: World) -> None:
@@ -174,18 +209,20 @@ def _environment(scene: Element, world: World) -> None:
         scene,
         "NavigationInfo",
         type='"EXAMINE" "ANY"',
-        headlight="false" if world.lights else "true",
+        transitionType='"TELEPORT"',  # a cut to another lens's Viewpoint is a cut
+        headlight="false",  # lit by the scene's own lights, as the preview is
     )
-    etree.SubElement(scene, "Background", skyColor=num(SKY_COLOR))
-    etree.SubElement(
-        scene,
-        "Viewpoint",
-        DEF="Camera",
-        position=num(world.camera_position.first),
-        orientation=rotation_text(world.camera_orientation.first),
-        fieldOfView=num([world.field_of_view_rad]),
-        description="director camera",
-    )
+    etree.SubElement(scene, "Background", skyColor=num(look.SKY_COLOR))
+    for k, fov in enumerate(lenses(world)):
+        etree.SubElement(
+            scene,
+            "Viewpoint",
+            DEF=camera_def(k),
+            position=num(world.camera_position.first),
+            orientation=rotation_text(world.camera_orientation.first),
+            fieldOfView=num([fov]),
+            description=f"director camera{f' (lens {k + 1})' if k else ''}",
+        )
     scene.append(
         etree.Comment(" The master clock: every key is a fraction of the project's duration. ")
     )
@@ -197,6 +234,14 @@ def _environment(scene: Element, world: World) -> None:
         loop="false",
         startTime="0",
     )
+    etree.SubElement(
+        scene,
+        "DirectionalLight",
+        DEF="ambient_light",
+        color=num(look.viewer_ambient()),
+        ambientIntensity="1",
+        intensity="0",
+    )
     for light in world.lights:
         etree.SubElement(
             scene,
@@ -204,9 +249,10 @@ def _environment(scene: Element, world: World) -> None:
             DEF=f"{light.role.value}_light",
             location=num(light.location.first),
             color=num(light.color.first),
-            intensity=num(light.intensity.first),
+            intensity=num(look.scene_light(light.intensity.first)),
             radius="100",
         )
+    _floor(scene, world)
     for s in world.sounds:
         sound = etree.SubElement(scene, "Sound", DEF=f"{s.ident}_sound", location=num(s.location))
         sound.set("maxFront", "40")
@@ -215,6 +261,55 @@ def _environment(scene: Element, world: World) -> None:
         etree.SubElement(
             sound, "AudioClip", DEF=f"{s.ident}_audio", url=f'"{url}"', startTime=num([s.start_s])
         )
+
+
+def _lens_cuts(doc: _Doc, scene: Element, world: World) -> None:
+    """Every lens's Viewpoint moved as the camera is, and bound at its cuts (a TimeSensor active
+    while it is seen): viewers do not all change a bound Viewpoint's fieldOfView."""
+    cameras = [camera_def(k) for k in range(len(lenses(world)))]
+    for field, curve in (
+        ("position", world.camera_position),
+        ("orientation", world.camera_orientation),
+    ):
+        if curve.animated:
+            for c in cameras[1:]:
+                doc.routes.append((f"Camera_{field}", "value_changed", c, f"set_{field}"))
+    for n, (start, end, fov) in enumerate(lens_runs(world)[1:], 1):
+        etree.SubElement(
+            scene,
+            "TimeSensor",
+            DEF=f"lens_cut{n}",
+            startTime=num([start]),
+            cycleInterval=num([end - start]),
+            loop="false",
+        )
+        doc.routes.append(
+            (f"lens_cut{n}", "isActive", cameras[lenses(world).index(fov)], "set_bind")
+        )
+
+
+def _floor(scene: Element, world: World) -> None:
+    """The preview's floor: a grid of whole metres in half-metre checks, around the last
+    character (as the preview centres it) where it starts."""
+    size = look.FLOOR_SIZE_M
+    t = etree.SubElement(scene, "Transform", DEF="floor", translation=num(look.floor_corner(world)))
+    shape = etree.SubElement(t, "Shape")
+    appearance = etree.SubElement(shape, "Appearance")
+    fields = look.material(look.FLOOR, False)
+    etree.SubElement(appearance, "Material", {k: num(v) for k, v in fields.items()})
+    etree.SubElement(appearance, "PixelTexture", image=look.floor_image())
+    repeats = size / (2 * look.FLOOR_CHECK_M)
+    etree.SubElement(appearance, "TextureTransform", scale=num([repeats, repeats]))
+    cells = int(size) + 1
+    etree.SubElement(
+        shape,
+        "ElevationGrid",
+        xDimension=str(cells),
+        zDimension=str(cells),
+        xSpacing="1",
+        zSpacing="1",
+        height=" ".join(["0"] * cells * cells),
+    )
 
 
 def _animations(doc: _Doc, scene: Element, world: World) -> None:
@@ -275,12 +370,14 @@ def _animations(doc: _Doc, scene: Element, world: World) -> None:
             d,
             ("Camera", "set_orientation"),
         )
+    _lens_cuts(doc, scene, world)
     for light in world.lights:
         name = f"{light.role.value}_light"
+        level = Curve(light.intensity.times, look.scene_light(light.intensity.values))
         for kind, field, curve in (
             ("Position", "location", light.location),
             ("Color", "color", light.color),
-            ("Scalar", "intensity", light.intensity),
+            ("Scalar", "intensity", level),
         ):
             if curve.animated:
                 doc.interpolator(scene, kind, f"{name}_{field}", curve, d, (name, f"set_{field}"))

@@ -9,7 +9,8 @@ from collections.abc import Iterator
 import numpy as np
 
 from studio.engine import quaternion as quat
-from studio.formats.world.looks import PROP_COLOR, SKIN, Part
+from studio.formats.world import looks
+from studio.formats.world.looks import Part
 from studio.formats.world.records import Curve, Float
 
 
@@ -96,17 +97,14 @@ def write_shape(
 
 
 def write_appearance(w: Writer, name: str, color: tuple[float, float, float] | None = None) -> None:
-    """DEF the appearance on its first use (skin, or a prop's colour: `color` where given),
-    USE it after."""
+    """DEF the appearance on its first use (in `color`, skin where none is given, as
+    studio.formats.world.looks.material says a viewer shows it), USE it after."""
     if name in w.defined:
         w.line(f"appearance USE {name}")
         return
     w.defined.add(name)
-    if color is None:
-        color = PROP_COLOR if name.startswith("prop_") else SKIN
-    w.line(
-        f"appearance DEF {name} Appearance {{ material Material {{ diffuseColor {num(color)} }} }}"
-    )
+    fields = " ".join(f"{k} {num(v)}" for k, v in looks.material(color or looks.SKIN).items())
+    w.line(f"appearance DEF {name} Appearance {{ material Material {{ {fields} }} }}")
 
 
 def write_interpolator(
