@@ -213,23 +213,14 @@ def render(project: Path, t: float, out: Path) -> np.ndarray:
 
 
 def figure_mask(image: np.ndarray) -> np.ndarray:
-    """The pixels of figures and props: colours not seen along the frame's top, left and right
-    edges (the sky, and the floor however the lights tint it), eroded by a 3 x 3 square (the
-    edges' anti-aliasing and the haze along the horizon are thin)."""
-    bins = image // 16  # 16 levels per channel
-    code = (bins[..., 0] * 16 + bins[..., 1]) * 16 + bins[..., 2]
-    edge = np.concatenate([code[0], code[:, 0], code[:, -1]])
-    seen = np.zeros(16**3, bool)
-    counts = np.bincount(edge, minlength=16**3)
-    for c in np.nonzero(counts >= max(3, len(edge) // 500))[0].tolist():
-        r, g, b = c // 256, (c // 16) % 16, c % 16
-        for dr in (-1, 0, 1):  # and the colours next to them
-            for dg in (-1, 0, 1):
-                for db in (-1, 0, 1):
-                    rr, gg, bb = r + dr, g + dg, b + db
-                    if 0 <= rr < 16 and 0 <= gg < 16 and 0 <= bb < 16:
-                        seen[(rr * 16 + gg) * 16 + bb] = True
-    figure = ~seen[code]
+    """The pixels of the figures: coloured (clothes, skin, hair: saturation above 0.2) and
+    unlike the sky along the frame's top; the floor's checks and the sky are grey or pale
+    whatever the lights do to them. Eroded by a 3 x 3 square (anti-aliased edges are thin)."""
+    rgb = image[..., :3].astype(np.float64)
+    high, low = rgb.max(axis=-1), rgb.min(axis=-1)
+    saturation = (high - low) / np.maximum(high, 1.0)
+    sky = rgb[0].mean(axis=0)
+    figure = (saturation > 0.2) & (np.abs(rgb - sky).sum(axis=-1) > 40)
     h, w = figure.shape
     inner = np.zeros_like(figure)
     inner[1:-1, 1:-1] = np.logical_and.reduce(

@@ -75,12 +75,28 @@ def _without_clock(scene: etree._Element) -> None:
             parent.remove(node)
 
 
+def _floor_as_faces(scene: etree._Element) -> None:
+    """ElevationGrids (the floor) as the one textured quad they are: X3DOM draws no
+    ElevationGrid with a PixelTexture (the floor was missing from the page)."""
+    for grid in list(scene.iter("ElevationGrid")):
+        width = (int(grid.get("xDimension", "2")) - 1) * float(grid.get("xSpacing", "1"))
+        depth = (int(grid.get("zDimension", "2")) - 1) * float(grid.get("zSpacing", "1"))
+        faces = etree.Element("IndexedFaceSet", solid="false", coordIndex="0 1 2 3 -1")
+        corners = f"0 0 0, 0 0 {depth:g}, {width:g} 0 {depth:g}, {width:g} 0 0"
+        etree.SubElement(faces, "Coordinate", point=corners)
+        etree.SubElement(faces, "TextureCoordinate", point="0 0, 0 1, 1 1, 1 0")
+        parent = grid.getparent()
+        assert parent is not None
+        parent.replace(grid, faces)
+
+
 def x3dom_scene(world: World) -> PageScene:
     """The world's <Scene> for an X3DOM page, and the Viewpoints its cuts bind."""
     root = etree.fromstring(x3d_bytes(world))
     scene = root.find("Scene")
     assert scene is not None
     _plain_hanim(scene)
+    _floor_as_faces(scene)
     binds = _binds(scene)
     viewpoint = scene.find("Viewpoint")
     first = str(viewpoint.get("DEF")) if viewpoint is not None else ""
@@ -91,7 +107,11 @@ def x3dom_scene(world: World) -> PageScene:
             parent.remove(comment)
     # X3DOM culls by bounding volumes it does not update when the player moves a joint: parts
     # near the root were left where they stood at the first frame.
-    scene.insert(0, etree.Element("Environment", frustumCulling="false"))
+    # Its default "linear" gamma correction would brighten colours the writer already gave as a
+    # viewer without one shows them (the preview's look): none, as view3dscene.
+    scene.insert(
+        0, etree.Element("Environment", frustumCulling="false", gammaCorrectionDefault="none")
+    )
     for node in scene.iter():
         if node.text is None:
             node.text = ""  # an end tag for every element
