@@ -38,3 +38,31 @@ def temporary_settings(tmp_path: Path) -> Iterator[None]:
 @pytest.fixture
 def hello_world_path() -> Path:
     return EXAMPLES / "hello_world.eml"
+
+
+def _examples_state() -> dict[str, bytes]:
+    """Every file under projects_example/ with its bytes' digest (the tests must leave them)."""
+    import hashlib
+
+    return {
+        str(p.relative_to(EXAMPLES)): hashlib.sha256(p.read_bytes()).digest()
+        for p in sorted(EXAMPLES.rglob("*"))
+        if p.is_file()
+    }
+
+
+_EXAMPLES_AT_START = _examples_state()
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    """Fail the run if a test wrote into projects_example/ (an example spoken, autosaved or
+    re-saved in place): tests work on copies."""
+    now = _examples_state()
+    changed = sorted(
+        name
+        for name in set(now) | set(_EXAMPLES_AT_START)
+        if now.get(name) != _EXAMPLES_AT_START.get(name)
+    )
+    if changed:
+        print(f"\nthe tests changed projects_example/: {', '.join(changed)}")
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED

@@ -20,11 +20,18 @@ import math
 from pathlib import Path
 from typing import Any
 
-from PySide6.QtCore import QMimeData, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent, QKeyEvent
-from PySide6.QtWidgets import QApplication, QWidget
+from PySide6.QtCore import QMimeData, QPoint, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import (
+    QContextMenuEvent,
+    QDragEnterEvent,
+    QDragMoveEvent,
+    QDropEvent,
+    QKeyEvent,
+)
+from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
 from studio.edit import Command, InsertClip, Macro, RemoveClip
+from studio.model.content import SpeechContent
 from studio.model.project import Clip
 from studio.timeline.canvas import EditTarget, TimelineCanvas
 from studio.timeline.items import LaneItem
@@ -69,6 +76,7 @@ class TimelineView(TimelineCanvas):
 
     message = Signal(str)  # for the status bar
     filesDropped = Signal(object)  # list[Path]
+    lipsyncRequested = Signal(object)  # list of speech clip ids (a clip's context menu)
 
     def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
         self._drag: _Drag | None = None
@@ -282,6 +290,31 @@ class TimelineView(TimelineCanvas):
         project, schedule = self.session.project, self.session.schedule
         command = paste_command(project, schedule, self._clipboard, at_s)
         return command is not None and self.session.push(command)
+
+    def contextMenuEvent(self, ev: QContextMenuEvent) -> None:
+        """A speech clip's menu: lip-sync that line."""
+        clip_id = self.clip_at(ev.pos())
+        if clip_id is None or not isinstance(
+            self.session.project.clip(clip_id).content, SpeechContent
+        ):
+            super().contextMenuEvent(ev)
+            return
+        menu = QMenu(self)
+        action = menu.addAction(f"Lip-sync {clip_id}")
+        action.setToolTip("Speak this line and set its viseme keys, as studio speak does")
+        action.triggered.connect(lambda: self.lipsyncRequested.emit([clip_id]))
+        menu.popup(ev.globalPos())
+        self.context_menu = menu
+
+    def clip_at(self, pos: QPoint) -> str | None:
+        """The clip under widget position `pos`, or None."""
+        point = self.view_box.mapSceneToView(self.mapToScene(pos))
+        row = math.floor(point.y())
+        if not 0 <= row < len(self.items):
+            return None
+        pixel_s = self.view_box.viewPixelSize()[0] or 1e-3
+        span, _part = self.items[row].span_at(point.x(), pixel_s, point.y())
+        return span.clip_id if span is not None else None
 
     # -- dropping animations and files ------------------------------------------------
     def drop_animation(self, name: str, lane: int, time_s: float) -> str | None:

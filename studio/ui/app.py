@@ -5,8 +5,6 @@ importing motion files off the GUI thread, export.
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -17,8 +15,8 @@ from PySide6.QtWidgets import QApplication, QMainWindow
 import studio
 from studio.core.errors import InputError
 from studio.formats import eml
-from studio.formats.exports import ExportReport, ExportRequest
 from studio.model.project import Project
+from studio.pipeline.exports import ExportReport, ExportRequest
 
 if TYPE_CHECKING:
     from studio.ui.jobs import BackgroundJob
@@ -182,8 +180,10 @@ class FileActions(QMainWindow):
         return target
 
     def discard_autosave(self) -> None:
+        """Remove the recovery file and the backup its own atomic save kept (`…autosave~`)."""
         target = autosave_path(self.session.path)
         target.unlink(missing_ok=True)
+        target.with_name(target.name + "~").unlink(missing_ok=True)
 
     # -- importing and exporting -------------------------------------------------------
     def _on_import(self) -> None:
@@ -193,7 +193,7 @@ class FileActions(QMainWindow):
 
     def import_file(self, source: Path) -> BackgroundJob | None:
         """Read a motion file in the background; its animations are placed when it is done."""
-        from studio.formats.motion_import import import_motion_file
+        from studio.pipeline.motion_import import import_motion_file
         from studio.ui.jobs import BackgroundJob
 
         if self.session.path is None:
@@ -217,12 +217,8 @@ class FileActions(QMainWindow):
         return job
 
     def _place_imported(self, source: Path, imported: Any) -> bool:
-        from studio.core.atomic import atomic_write_bytes
-        from studio.core.ids import unique_id
-        from studio.edit import AddMotion, Command, Macro
-        from studio.engine.motion_json import motion_to_json
-        from studio.model.project import MotionRef
-        from studio.timeline.lanes import drop_command, layout_lanes
+        from studio.pipeline.project_import import assets_dir, plan_import, write_files
+        from studio.timeline.lanes import layout_lanes
 
         if not imported.motions:
             self._show_error(
@@ -230,32 +226,22 @@ class FileActions(QMainWindow):
                 f"{source}:1:1: no humanoid animation found in this file",
             )
             return False
-        project, path = self.session.project, self.session.path
-        assert path is not None
-        assets = path.with_name(path.stem + ".assets")
-        known = set(self.session.library) | {m.name for m in project.motions}
-        refs: list[MotionRef] = []
-        lanes = [lane for lane in layout_lanes(project) if lane.character_id]
+        s = self.session
+        assert s.path is not None
+        known = set(s.library) | {m.name for m in s.project.motions}
+        lanes = [lane for lane in layout_lanes(s.project) if lane.character_id]
+        who = lanes[0].character_id if lanes else None
+        plan = plan_import(
+            imported, source, s.project, s.path, known, who, s.playhead_s, s.schedule
+        )
         try:
-            assets.mkdir(parents=True, exist_ok=True)
-            for motion in imported.motions:
-                name = unique_id(motion.name, known)
-                known.add(name)
-                data = json.dumps(motion_to_json(motion), indent=1).encode()
-                atomic_write_bytes(assets / f"{name}.motion.json", data, keep_backup=False)
-                refs.append(MotionRef(name, f"{assets.name}/{name}.motion.json"))
-                self.session.add_motions([dataclasses.replace(motion, name=name)])
+            write_files(plan)
         except OSError as e:
-            self._show_error(f"Cannot import {source.name}", f"{assets}: {e.strerror or e}")
+            where = assets_dir(s.path)
+            self._show_error(f"Cannot import {source.name}", f"{where}: {e.strerror or e}")
             return False
-        commands: list[Command] = [AddMotion(ref) for ref in refs]
-        t = self.session.playhead_s
-        for ref in refs if lanes else []:
-            s = self.session
-            clip, _why = drop_command(project, s.schedule, s.library, lanes[0], ref.name, t)
-            if clip is not None:
-                commands.append(clip)
-        ok = self.session.push(Macro(f"Import {source.name}", commands))
+        s.add_motions(plan.motions)
+        ok = s.push(plan.macro)
         self.say(
             f"Imported {len(imported.motions)} animation(s) from {source.name}"
             if ok
@@ -271,7 +257,7 @@ class FileActions(QMainWindow):
     def export_to(self, request: ExportRequest) -> BackgroundJob | None:
         """Save the project if it has changes, then write the formats `request` asks for in the
         background; warnings are shown when it is done, and Cancel writes nothing."""
-        from studio.formats.exports import export_project
+        from studio.pipeline.exports import export_project
         from studio.ui.jobs import BackgroundJob
 
         if self.job is not None and self.job.running:

@@ -1,6 +1,7 @@
-"""The composer box: a line edit with history. Enter composes the text into the project at the
-playhead (studio.composer's `compose`) as one undoable step and shows what was understood and
-what could not be used.
+"""The composer box: a line edit with history. Enter composes the text into the project after
+its end (or at the playhead) as one undoable step, the way `studio compose` does (speech
+synthesised, relations kept, lines lip-synced: studio.speech.compose_speech, in the
+background), and shows what was understood and what could not be used.
 """
 
 from __future__ import annotations
@@ -9,11 +10,25 @@ import importlib
 from collections.abc import Callable
 from typing import Any
 
-from PySide6.QtCore import QStringListModel, Qt
+from PySide6.QtCore import QStringListModel, Qt, Signal
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import QCompleter, QLabel, QLineEdit, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QComboBox,
+    QCompleter,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
 
+from studio.model.content import SpeechContent
+from studio.ui.jobs import BackgroundJob
 from studio.ui.session import Session
+from studio.ui.spoken_jobs import SpokenJobs
+
+AFTER_THE_END, AT_THE_PLAYHEAD = "after the end", "at the playhead"
 
 Compose = Callable[..., Any]
 
@@ -54,61 +69,115 @@ class HistoryLineEdit(QLineEdit):
 
 
 class ComposerBox(QWidget):
+    """The line, where it places what it composes, and what it understood."""
+
+    composed = Signal(bool)  # True when the composition changed the project
+
     def __init__(self, session: Session, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
+        self.jobs = SpokenJobs(session, self)
         self.compose, why = find_compose()
         self.line = HistoryLineEdit(self)
         self.line.setObjectName("composerLine")
         self.line.setPlaceholderText("John waved while he walked to the door")
         self.line.setToolTip(
-            "Type a sentence and press Enter: it is composed at the playhead (Up: history)"
+            "Type a sentence and press Enter: it is composed after the project's end or at the"
+            " playhead, spoken and lip-synced as `studio compose` does (Up: history)"
         )
         self._words = QStringListModel(self)
         self.line.setCompleter(QCompleter(self._words, self))
-        self.understood = QLabel(self)
-        self.understood.setObjectName("composerUnderstood")
-        self.understood.setWordWrap(True)
-        self.understood.setToolTip("What the composer understood")
-        self.problems = QLabel(self)
-        self.problems.setObjectName("composerProblems")
-        self.problems.setWordWrap(True)
-        self.problems.setToolTip("What the composer could not use")
+        self.placement = QComboBox(self)
+        self.placement.setObjectName("composerPlacement")
+        self.placement.addItems([AFTER_THE_END, AT_THE_PLAYHEAD])
+        self.placement.setToolTip(
+            "Where the sentence goes: after everything the project holds (as `studio compose"
+            " --into`), or from the playhead"
+        )
+        self.understood = _label(self, "composerUnderstood", "What the composer understood")
+        self.problems = _label(self, "composerProblems", "What the composer could not use")
+        row = QHBoxLayout()
+        row.addWidget(self.line, 1)
+        row.addWidget(self.placement)
         layout = QVBoxLayout(self)
-        layout.addWidget(self.line)
+        layout.setContentsMargins(4, 2, 4, 2)
+        layout.setSpacing(2)
+        layout.addLayout(row)
         layout.addWidget(self.understood)
         layout.addWidget(self.problems)
-        layout.addStretch(1)
+        # Only as tall as what it shows: the spare height is the preview's and the timeline's.
+        self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Maximum)
         self.line.returnPressed.connect(lambda: self.submit(self.line.text()))
+        self.jobs.composed.connect(self._on_composed)
+        self.jobs.failed.connect(self._on_failed)
+        self._text = ""
+        self._before: set[str] = set()
         if self.compose is None:
             self.understood.setText(why)
             self.line.setEnabled(False)
 
-    def submit(self, text: str) -> bool:
-        """Compose `text` at the playhead; True when it changed the project."""
+    def at_s(self) -> float | None:
+        """Where the next composition starts (None: after the project's end)."""
+        if self.placement.currentText() == AT_THE_PLAYHEAD:
+            return self.session.playhead_s
+        return None
+
+    def submit(self, text: str) -> BackgroundJob | None:
+        """Start composing `text`; the job (its `done` lands the edit), or None if not begun."""
         text = text.strip()
         if not text:
-            return False
+            return None
         if self.compose is None:
             self.understood.setText("composer not available")
-            return False
-        try:
-            result = self.compose(text, self.session.project, at_s=self.session.playhead_s)
-        except Exception as e:  # the composer's own errors are for the user to read
-            self.problems.setText(f"Could not compose: {e}")
-            return False
-        self.line.remember(text)
+            return None
+        self._text = text
+        self._before = {c.id for _, c in self.session.project.clips()}
+        job = self.jobs.compose(text, self.compose, self.at_s())
+        if job is not None:
+            self.understood.setText(f"{job.title}…")
+            self.problems.setText("")
+        return job
+
+    def _on_failed(self, why: str) -> None:
+        self.problems.setText(why)
+        self.composed.emit(False)
+
+    def _on_composed(self, result: Any) -> None:
+        composition = result.composition
+        self.line.remember(self._text)
         self._words.setStringList(self.line.history)
-        self.understood.setText(_lines(getattr(result, "understood", ())) or "Nothing understood")
-        self.problems.setText(_lines(getattr(result, "problems", ())))
-        macro = getattr(result, "macro", None)
-        if macro is None or not getattr(macro, "children", (1,)):
-            return False
-        if self.session.push(macro):
+        self.understood.setText(_lines(composition.understood) or "Nothing understood")
+        problems = [*map(str, composition.problems), *result.warnings]
+        added = {c.id for _, c in self.session.project.clips()} - self._before
+        problems += self._overlaps(added)
+        self.problems.setText(_lines(problems))
+        changed = bool(added) or (bool(result.edit.children) and not self.session.last_error)
+        if changed:
             self.line.clear()
-            return True
-        self.problems.setText(self.session.last_error)
-        return False
+        self.composed.emit(changed)
+
+    def _overlaps(self, added: set[str]) -> list[str]:
+        """A new line that one voice would say over one of its own: said, as it is audible."""
+        schedule, found = self.session.schedule, []
+        for track in self.session.project.tracks:
+            spans = {
+                c.id: schedule.clip_ranges[c.id]
+                for c in track.clips
+                if isinstance(c.content, SpeechContent) and c.id in schedule.clip_ranges
+            }
+            for new in added & set(spans):
+                for old, span in spans.items():
+                    if old != new and old not in added and span.overlaps(spans[new]):
+                        found.append(f"{new} is said over {old} on {track.id}: move one of them")
+        return found
+
+
+def _label(parent: QWidget, name: str, tip: str) -> QLabel:
+    label = QLabel(parent)
+    label.setObjectName(name)
+    label.setWordWrap(True)
+    label.setToolTip(tip)
+    return label
 
 
 def _lines(items: Any) -> str:

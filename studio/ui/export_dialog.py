@@ -22,15 +22,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from studio.formats.exports import BML_TARGETS, ExportRequest
 from studio.model.project import Project
+from studio.pipeline.exports import BML_TARGETS, EXPORTERS, ExportRequest
 
-FORMATS = {
-    "vrml": ("VRML97 world (.wrl)", ".wrl", "The animated world, for any VRML97 viewer"),
-    "x3d": ("X3D world (.x3d)", ".x3d", "The same world as X3D XML (H-Anim 2.0 names)"),
-    "bml": ("BML (.bml)", ".bml", "The behaviours as BML 1.0, for another realiser"),
-    "dat": ("MOHO lip-sync (.dat)", ".dat", "One speaker's mouth shapes per frame (Papagayo)"),
-}
+FORMATS = {e.name: (e.title, e.suffix, e.tip) for e in EXPORTERS}
+"""Each export format's title, suffix and tip, by name, from the exporters' table."""
 
 
 class ExportDialog(QDialog):
@@ -86,10 +82,12 @@ class ExportDialog(QDialog):
         self.what.setWordWrap(True)
         form = QFormLayout()
         form.addRow("Files", where)
-        form.addRow(self.boxes["vrml"])
-        form.addRow(self.boxes["x3d"])
-        form.addRow(self.boxes["bml"], self.bml_target)
-        form.addRow(self.boxes["dat"], self.speaker)
+        options: dict[str, QWidget] = {"bml": self.bml_target, "dat": self.speaker}
+        for key, box in self.boxes.items():
+            if key in options:
+                form.addRow(box, options[key])
+            else:
+                form.addRow(box)
         form.addRow("Frame rate", self.fps)
         self.buttons = QDialogButtonBox(
             QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self
@@ -130,14 +128,10 @@ class ExportDialog(QDialog):
         base = Path(self.base.text().strip() or "export")
         paths = {k: base.with_name(base.name + FORMATS[k][1]) for k in self.chosen()}
         return ExportRequest(
-            vrml=paths.get("vrml"),
-            x3d=paths.get("x3d"),
-            bml=paths.get("bml"),
             bml_target=self.bml_target.currentText(),
-            dat=paths.get("dat"),
             character=self.speaker.currentData() if "dat" in paths else None,
             fps=float(self.fps.value()),
-        )
+        ).with_paths(paths)
 
     def accept(self) -> None:
         self.stored.setValue("export/formats", self.chosen())

@@ -73,6 +73,15 @@ def scrolled(panel: QWidget) -> QScrollArea:
     return area
 
 
+def _is_speech(project: Project, clip_id: str) -> bool:
+    from studio.model.content import SpeechContent
+
+    try:
+        return isinstance(project.clip(clip_id).content, SpeechContent)
+    except KeyError:
+        return False
+
+
 class MainWindow(WindowDialogs, FileActions, QMainWindow):
     """The studio window on one session (a project and the file it came from, if any)."""
 
@@ -207,6 +216,12 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.timeline.selectionChanged.connect(s.select)
         self.timeline.filesDropped.connect(lambda paths: [self.import_file(p) for p in paths])
         s.speech_timer.started.connect(self._on_speech_job)
+        jobs = self.composer.jobs
+        jobs.started.connect(self._on_spoken_job)
+        jobs.failed.connect(self.say)
+        jobs.lipsynced.connect(lambda r: self.say(f"Lip-synced {plural(r.lines, 'line')}"))
+        self.composer.composed.connect(self._on_composed)
+        self.timeline.lipsyncRequested.connect(lambda ids: self.lipsync(ids))
         if s.speech_timer.job is not None and s.speech_timer.busy:  # began as docks were built
             self._on_speech_job(s.speech_timer.job)
 
@@ -221,6 +236,29 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         job.error.connect(lambda e: self.say(f"Speech synthesis failed: {e}"))
         job.cancelled.connect(self._job_over)
         self._show_progress(job.title)
+
+    def _on_spoken_job(self, job: BackgroundJob) -> None:
+        """A composition or lip-sync is being planned: show it; Cancel drops it."""
+        self.job = job
+        for signal in (job.done, job.error, job.cancelled):
+            signal.connect(self._job_over)
+        self._show_progress(job.title)
+
+    def _on_composed(self, changed: bool) -> None:
+        if changed:  # what was added shows at once, wherever it landed
+            self.timeline.zoom_to_fit()
+
+    def lipsync(self, clip_ids: Sequence[str] | None = None) -> BackgroundJob | None:
+        """Speech ▸ Lip-sync: speak the lines (the selected speech clips, or every one), keep
+        the relations and set their viseme keys, as `studio speak` does; one undo step."""
+        if self.job is not None and self.job.running:
+            self.say("Wait for the work in progress, or cancel it")
+            return None
+        return self.composer.jobs.lipsync(clip_ids)
+
+    def _lipsync_selection(self) -> None:
+        speech = {cid for cid in self.session.selection if _is_speech(self.project, cid)}
+        self.lipsync(sorted(speech) or None)
 
     # -- actions and menus ---------------------------------------------------------------
     def _action(self, text: str, shortcut: str | QKeySequence.StandardKey, tip: str) -> QAction:
@@ -247,6 +285,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.quit_action = a("&Quit", "Ctrl+Q", "Close the studio")
         self.undo_action = a("&Undo", "Ctrl+Z", "Take back the last edit")
         self.redo_action = a("&Redo", "Ctrl+Shift+Z", "Make the edit taken back again")
+        self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
         self.delete_action = a(
             "&Delete Clips", "", "Remove the selected clips (Delete in the timeline)"
         )
@@ -254,6 +293,11 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.prefs_action = a("&Preferences…", "", "Ruler units, autosave and the theme")
         self.keys_action = a("&Keys and Mouse", "F1", "What each key and mouse gesture does")
         self.about_action = a("&About Studio", "", "What this program is")
+        self.lipsync_action = a(
+            "&Lip-sync",
+            "Ctrl+L",
+            "Speak the selected lines (or every line), keep the relations, set the visemes",
+        )
         self.play_action = a("&Play", "", "Play or pause from the playhead, with sound (Space)")
         self.play_action.setCheckable(True)
         self.play_action.triggered.connect(lambda _on: self.transport.toggle())
@@ -276,6 +320,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
             (self.prefs_action, self._show_preferences),
             (self.keys_action, self._show_keys),
             (self.about_action, self._show_about),
+            (self.lipsync_action, self._lipsync_selection),
         ]:
             action.triggered.connect(slot)
 
@@ -304,6 +349,8 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         edit_menu.addActions([self.undo_action, self.redo_action, self.delete_action])
         edit_menu.addSeparator()
         edit_menu.addAction(self.prefs_action)
+        speech_menu = bar.addMenu("&Speech")
+        speech_menu.addAction(self.lipsync_action)
         view_menu = bar.addMenu("&View")
         view_menu.addAction(self.fit_action)
         self.collapse_action = view_menu.addAction("&Collapse Character Lanes")
@@ -324,7 +371,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
             view_menu.addAction(toggle)
         help_menu = bar.addMenu("&Help")
         help_menu.addActions([self.keys_action, self.about_action])
-        for menu in (file_menu, edit_menu, view_menu, help_menu):
+        for menu in (file_menu, edit_menu, speech_menu, view_menu, help_menu):
             menu.setToolTipsVisible(True)
         toolbar = self.addToolBar("Main")
         toolbar.setObjectName("mainToolBar")
@@ -353,6 +400,11 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self._refresh_status()
 
     def _on_reset(self) -> None:
+        # Another project: what the view showed of the last one (its playhead among it) is
+        # gone, so the first sentence composed at the playhead lands at its start.
+        self.transport.stop()
+        self.session.set_playhead(0.0)
+        self.timeline.set_playhead(0.0)
         self.show_ruler()
         self.timeline.rebuild()
         self.timeline.zoom_to_fit()

@@ -21,7 +21,8 @@ HELP = (
     ("Home / End", "go to the start / end"),
     ("J / K / L", "play backwards / stop / play forwards (again: faster)"),
     (", / .", "one frame back / on"),
-    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
+    ("Ctrl+Z / Ctrl+Shift+Z or Ctrl+Y", "undo / redo"),
+    ("Ctrl+L", "lip-sync the selected lines (or every line); also on a speech clip's menu"),
     ("Ctrl+S, Ctrl+Shift+S, Ctrl+O, Ctrl+N, Ctrl+Q", "save, save as, open, new, quit"),
     ("Ctrl+I, Ctrl+E", "import an animation, export (the world, BML, lip-sync)"),
     ("Ctrl+0", "zoom the timeline to fit"),
@@ -53,7 +54,11 @@ HELP = (
         " time move and the new weight together); Esc cancels",
     ),
     ("drag the playhead", "scrub"),
-    ("Enter (composer)", "compose the sentence at the playhead; Up / Down walk the history"),
+    (
+        "Enter (composer)",
+        "compose the sentence after the project's end (or at the playhead, as chosen beside"
+        " it), spoken and lip-synced; Up / Down walk the history",
+    ),
 )
 """Every key and mouse gesture, as Help ▸ Keys and Mouse and docs/studio.md list them."""
 

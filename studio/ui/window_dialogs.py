@@ -10,8 +10,9 @@ from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import QFileDialog, QMainWindow, QMessageBox
 
 from studio import __version__
-from studio.formats.exports import ExportRequest
 from studio.model.project import Project
+from studio.pipeline.exports import ExportRequest
+from studio.pipeline.motion_import import MOTION_SUFFIXES
 from studio.ui.app import APP_NAME, settings
 from studio.ui.preferences import Preferences, PreferencesDialog
 from studio.ui.theme import apply_theme
@@ -20,7 +21,8 @@ if TYPE_CHECKING:
     from studio.timeline.view import TimelineView
 
 EML_FILTER = "EML projects (*.eml)"
-MOTION_FILTER = "Motion files (*.bvh *.wrl *.wrl.gz *.x3d)"
+MOTION_FILTER = f"Motion files ({' '.join('*' + s for s in MOTION_SUFFIXES)})"
+"""The Import dialog's filter: every suffix of the importers' table."""
 
 
 class WindowDialogs(QMainWindow):

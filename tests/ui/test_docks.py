@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QDockWidget, QMessageBox
 from pytestqt.qtbot import QtBot
 
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.project import Project, VisemeKey
 from studio.timeline.view import ANIMATION_MIME
 from studio.ui.app import autosave_path
@@ -145,12 +145,13 @@ def test_direct_is_one_undoable_step(window: QuietWindow) -> None:
     assert to_bytes(window.project) == before
 
 
-def test_the_composer_adds_clips(window: QuietWindow) -> None:
+def test_the_composer_adds_clips(window: QuietWindow, qtbot: QtBot) -> None:
     compose, why = find_compose()
     if compose is None:
         pytest.skip(f"studio.composer is missing: {why}")
     before = {c.id for _, c in window.project.clips()}
-    assert window.composer.submit("John waves.")
+    with qtbot.waitSignal(window.composer.composed, timeout=60_000):  # composed in the background
+        assert window.composer.submit("John waves.") is not None
     assert {c.id for _, c in window.project.clips()} > before
     assert window.composer.understood.text()
 

@@ -15,8 +15,8 @@ from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QDialogButtonBox
 from pytestqt.qtbot import QtBot
 
-from studio.formats.exports import ExportRequest
 from studio.model.project import Project
+from studio.pipeline.exports import ExportRequest
 from studio.ui.export_dialog import ExportDialog
 from studio.ui.main_window import MainWindow
 from tests.ui.pool import pool_held

@@ -17,7 +17,7 @@ from pytestqt.qtbot import QtBot
 
 from studio.core.time import TimeExpr
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import AnimationContent, GestureContent
 from studio.model.kinds import Expression, Handedness
 from studio.model.project import Character, Clip, ExpressionKey, Project, character_tracks
@@ -267,7 +267,7 @@ def test_every_action_has_a_tooltip_and_its_shortcut(window: RecordingWindow) ->
     for action in [*expected, window.about_action]:
         assert action.toolTip() and action.toolTip() != action.text().replace("&", "")
     menus = [a.text() for a in window.menuBar().actions()]
-    assert menus == ["&File", "&Edit", "&View", "&Help"]
+    assert menus == ["&File", "&Edit", "&Speech", "&View", "&Help"]
 
 
 def test_the_studio_starts_on_the_bundled_example(qtbot: QtBot) -> None:

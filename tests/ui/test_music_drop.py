@@ -17,7 +17,7 @@ from pytestqt.qtbot import QtBot
 
 from studio.director.music import builtin_pieces
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import MusicContent
 from studio.model.kinds import Valence
 from studio.timeline.view import MUSIC_MIME, TimelineView

@@ -7,7 +7,7 @@ from pytestqt.qtbot import QtBot
 
 from studio.core.time import TimeExpr
 from studio.edit import Change, Command, InsertClip, SetTitle
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import AnimationContent
 from studio.model.project import Character, Clip, Project, character_tracks
 from studio.ui.jobs import BackgroundJob

@@ -16,7 +16,7 @@ import pytest
 from pytestqt.qtbot import QtBot
 
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.content import SpeechContent
 from studio.model.markup import Markup
 from studio.model.project import Project

@@ -10,7 +10,7 @@ from PySide6.QtGui import QDropEvent
 from pytestqt.qtbot import QtBot
 
 from studio.formats import eml
-from studio.formats.eml_write import to_bytes
+from studio.formats.eml.writer import to_bytes
 from studio.model.project import Character, Project, character_tracks
 from studio.timeline.view import ANIMATION_MIME, TimelineView
 from studio.ui.session import Session
