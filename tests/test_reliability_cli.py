@@ -97,12 +97,6 @@ def test_the_longest_clock_value_still_loads_and_info_is_strict_json(tmp_path: P
     assert info["duration"] >= MAX_CLOCK_VALUE_S
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="studio/formats/eml/reader.py:398 (_schedule) accepts a project of 1e11 s"
-    " (1e6 s x 100000 loops); export then asks numpy for 21.8 TiB and exits 1 (MemoryError)."
-    " Needs a longest-project check there (or in studio/model/schedule.py resolve).",
-)
 def test_a_project_too_long_to_sample_is_refused(tmp_path: Path) -> None:
     text = (EXAMPLES / "walk_and_wave.eml").read_text("utf-8")
     text = text.replace('duration="1.5s" loops="2"', 'duration="1000000s" loops="100000"')

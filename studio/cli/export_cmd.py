@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from studio.cli.engine_cmds import frame_rate_argument
 from studio.pipeline.exports import BML_TARGETS, EXPORTERS, ExportRequest, export_project
 
 
@@ -24,7 +25,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         p.add_argument(f"--{e.name}", metavar=f"OUT{e.suffix}", help=f"{e.title}: {e.tip}")
     p.add_argument("--bml-target", default=BML_TARGETS[0], choices=BML_TARGETS)
     p.add_argument("--character", metavar="ID", help="whose speech --dat exports (default: first)")
-    p.add_argument("--fps", type=float, default=30.0, help="samples per second (default 30)")
+    p.add_argument(
+        "--fps", type=frame_rate_argument, default=30.0, help="samples per second (default 30)"
+    )
     p.set_defaults(run=cmd_export)
 
 

@@ -9,7 +9,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from studio.cli.engine_cmds import time_argument
+from studio.cli.engine_cmds import frame_rate_argument, time_argument
 from studio.core.errors import UsageError
 from studio.preview.png import write_png
 from studio.preview.renderer import Renderer, offscreen_renderer
@@ -39,7 +39,7 @@ def add_render_options(p: argparse.ArgumentParser) -> None:
     """The options `studio render` and `studio render-batch` share."""
     p.add_argument("--size", default="640x480", metavar="WxH")
     p.add_argument("--camera", choices=("director", "free"), default="director")
-    p.add_argument("--fps", type=float, default=30.0)
+    p.add_argument("--fps", type=frame_rate_argument, default=30.0)
     p.add_argument(
         "--workers",
         type=int,

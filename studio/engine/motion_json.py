@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from studio.core.errors import InputError
+from studio.core.errors import InputError, Problem, SourceLocation
 from studio.engine import quaternion as quat
 from studio.engine.motion import (
     KeyInterpolation,
@@ -198,6 +198,20 @@ def motion_to_json(motion: Motion) -> dict[str, Any]:
             "values": [[round(float(x), 6) for x in row] for row in motion.translation.values],
         }
     return out
+
+
+def checked_motion(motion: Motion, place: SourceLocation) -> Motion:
+    """`motion` when its motion file would read back (`motion_from_json` of `motion_to_json`,
+    the very checks `studio validate` applies), else InputError at `place` (the file and line
+    it was imported from) naming what is wrong. Every importer's motion goes through here, so
+    nothing an importer accepts can make a project that does not validate."""
+    try:
+        motion_from_json(motion_to_json(motion), motion.source)
+    except InputError as e:
+        raise InputError(
+            [Problem(place, f"{motion.name}: {p.message}") for p in e.problems]
+        ) from None
+    return motion
 
 
 def read_motion_text(text: str, source: str) -> Motion:

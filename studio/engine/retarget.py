@@ -1,27 +1,7 @@
 """Retarget motion capture (BVH's joints, OFFSETs and per-frame rotations) onto the H-Anim
-skeleton, so that every mapped bone points the same way in the world as the performer's did.
-
-The engine never imports the BVH reader: anything shaped like `MotionSource` (as
-`studio.formats.read.bvh.BvhMotion` is) can be retargeted.
-
-How it works. A BVH joint rotates in its parent's frame, its rest pose given by the OFFSETs
-(CMU's is a T-pose, arms out); an H-Anim joint rotates about its own centre, at rest arms down.
-For each mapped H-Anim joint h fed by BVH joint b, `A_h` is the rest-pose rotation taking the
-H-Anim bone direction (h to the next mapped joint down its chain) onto the BVH one; then
-`G_h = G_b · A_h` in world space, and H-Anim's local rotations follow from its own parent chain,
-`L_h = G_parent(h)⁻¹ · G_h`. Bones without a mapped joint further down (hands, head, toes) keep
-their mapped ancestor's alignment. H-Anim joints with no BVH joint stay at rest (identity).
-
-Unmapped BVH joints (CMU's LHipJoint, fingers, Mixamo's eyes...) are reported as warnings. The
-rotation of an unmapped joint between two mapped ones is folded into its mapped descendants
-(they are aligned through BVH world rotations, which include it); that of an unmapped joint with
-no mapped descendant (a finger, an eye) is dropped.
-
-Units and axes: BVH and H-Anim are both Y up; the BVH figure's facing comes from its rest pose
-(the left hip is to its left), so a CMU performer facing +Z stays facing +Z, and the walk keeps
-the file's heading (CMU 12_01 walks along +Z); `heading_rad` turns everything about Y. Lengths are
-scaled by the ratio of leg lengths (hip to ankle), the BVH floor y = 0 stays the floor, and the
-root translation starts the clip above the origin (x = z = 0 on the first frame).
+skeleton, so that every mapped bone points the same way in the world as the performer's did;
+anything shaped like `MotionSource` can be retargeted. The method, unmapped joints, units and
+axes: docs/motions.md ("Retargeting motion capture").
 """
 
 from __future__ import annotations
@@ -283,9 +263,12 @@ def retarget(
     if naming not in NAMINGS:
         raise UsageError(f"unknown BVH naming {naming!r} (use one of {', '.join(NAMINGS)})")
     mapping, warnings = joint_mapping(names, skeleton, NAMINGS[naming])
+    rotations = source.local_rotations()
+    if rotations.shape[0] == 0:
+        raise UsageError("cannot retarget a clip of no frames")  # the BVH reader refuses them
     parents = np.asarray(source.parents, dtype=np.int32)
     offsets = np.asarray(source.offsets, dtype=np.float64)
-    world_b, positions_b = _bvh_forward(source.local_rotations(), parents, offsets)
+    world_b, positions_b = _bvh_forward(rotations, parents, offsets)
     aligned = _alignments(skeleton, mapping, parents, _bvh_rest_positions(parents, offsets))
     turn = quat.from_axis_angle(_UP, heading_rad)
 

@@ -18,7 +18,11 @@ from studio.core.errors import InputError, Problem, Severity, SourceLocation
 from studio.core.files import read_input_bytes, size_text
 
 MAX_FILE_BYTES = 32 * 1024 * 1024
-"""Projects larger than this are refused before reading (a 10,000-clip project is ~2 MB)."""
+"""Projects larger than this are refused before reading (a 10,000-clip project is ~0.7 MB)."""
+MAX_ELEMENTS = 40_000
+"""Projects of more elements than this are refused after parsing (which takes ~0.5 s even for
+32 MB) and before the RELAX NG check, whose time grows faster than the file: 40,000 clips load
+in about 4 s on two shared cores, 10,000 in 0.7 s; the paper's projects hold a few hundred."""
 
 _TAG_SCAN = re.compile(
     r"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>|<!.*?>|<([A-Za-z_][\w.\-:]*)",
@@ -118,6 +122,7 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
         ) from None
     if root is None:
         raise InputError.at(name, 1, 1, "not XML: the file is empty")
+    _check_element_count(root, name)
     docinfo = root.getroottree().docinfo
     text = _decode(data, docinfo.encoding)
     line_starts = [0] + [m.end() for m in re.finditer("\n", text)]
@@ -133,6 +138,21 @@ def parse_bytes(data: bytes, name: str) -> XmlSource:
             ]
         )
     return source
+
+
+def _check_element_count(root: etree._Element, name: str) -> None:
+    """InputError at the first element past MAX_ELEMENTS (comments and processing instructions
+    count too: each costs the schema check as much)."""
+    for count, element in enumerate(root.iter(), start=1):
+        if count > MAX_ELEMENTS:
+            line = getattr(element, "sourceline", None)
+            raise InputError.at(
+                name,
+                max(line, 1) if isinstance(line, int) else 1,
+                1,
+                f"the project holds more than {MAX_ELEMENTS:,} elements, more than the studio"
+                " loads in a few seconds",
+            )
 
 
 def read_file(path: Path | str) -> XmlSource:

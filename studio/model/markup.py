@@ -7,6 +7,7 @@ the two words "Hello" and "world!".
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -112,13 +113,19 @@ def _event(raw: str | None) -> MarkerEvent:
         return MarkerEvent.ON_START
 
 
+MAX_BREAK_S = 60.0
+"""The longest pause a `<break msec>` gives; longer ones are cut to this."""
+
+
 def _break_pause_s(el: MarkupElement) -> float:
     msec = el.attr("msec")
     if msec is not None:
         try:
-            return max(0.0, float(msec) / 1000.0)
+            pause_s = float(msec) / 1000.0
         except ValueError:
             return 0.3
+        # `msec="1e400"` is inf and `msec="nan"` is nan: neither may reach the schedule.
+        return min(max(0.0, pause_s), MAX_BREAK_S) if math.isfinite(pause_s) else 0.3
     level = (el.attr("level") or "medium").lower()
     return {"none": 0.0, "small": 0.15, "medium": 0.3, "large": 0.6}.get(level, 0.3)
 

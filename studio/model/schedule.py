@@ -10,10 +10,11 @@ with `t1` at 0 has `origin_s = -0.1`, and every reported time is document time m
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from studio.core.time import TimeExpr, TimeRange
+from studio.core.time import MAX_CLOCK_VALUE_S, TimeExpr, TimeRange, format_number
 from studio.model.allen import relation_between
 from studio.model.content import SpeechContent
 from studio.model.markup import MarkerEvent, SpeechLayout, SpeechWord, layout
@@ -22,6 +23,11 @@ from studio.model.speech_timing import SpeechTiming
 
 Subject = tuple[str, ...]
 """What a problem is about: ("clip", id), ("key", track id, index) or ("marker", name)."""
+
+
+MAX_PROJECT_S = MAX_CLOCK_VALUE_S
+"""No clip may start or end further than this from the project's start (a clip of 1e6 s looped
+1e5 times would ask export for terabytes of frames)."""
 
 
 @dataclass(frozen=True)
@@ -202,6 +208,21 @@ def clip_pass_s(clip: Clip, speech: SpeechTimes | None) -> float:
     return speech.duration_s if speech is not None else 0.0
 
 
+def _too_long(start_s: float, length_s: float) -> bool:
+    end_s = start_s + length_s
+    return not (math.isfinite(end_s) and abs(start_s) <= MAX_PROJECT_S and end_s <= MAX_PROJECT_S)
+
+
+def _too_long_problem(clip: Clip, end_s: float) -> TimingProblem:
+    attribute = "loops" if clip.loops > 1 else "duration"
+    return TimingProblem(
+        ("clip", clip.id),
+        attribute,
+        f"clip {clip.id} would end at {end_s:.6g} s, past the longest project the studio plays"
+        f" ({format_number(MAX_PROJECT_S)} s, about 11.5 days)",
+    )
+
+
 def resolve(project: Project, timings: Mapping[str, SpeechTiming] | None = None) -> Schedule:
     """Every clip's range, key's time and time id's value, in project time.
 
@@ -212,6 +233,8 @@ def resolve(project: Project, timings: Mapping[str, SpeechTiming] | None = None)
         start = r.clip_start(clip.id)
         if start is not None:
             length = clip_pass_s(clip, r.speech.get(clip.id)) * clip.loops
+            if _too_long(start, length):  # an error; the range is kept for those who edit it
+                r.problems.append(_too_long_problem(clip, start + length))
             doc_ranges[clip.id] = TimeRange(start, length)
     doc_keys: dict[tuple[str, int], float] = {}
     for track in project.tracks:

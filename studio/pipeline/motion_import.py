@@ -4,7 +4,12 @@ H-Anim VRML97, X3D and BVH (retargeted onto the H-Anim skeleton).
 Each imported animation becomes a `Motion`. Its registration row is derived from the keys: a
 joint whose rotation moves by more than `MOVING_DEG` registers 2 (it defines the motion), a
 keyed joint that barely moves registers 1. Joints the LOA2 skeleton lacks are skipped with a
-warning, as are tracks of other channels.
+warning, as are tracks of other channels and interpolators without keys.
+
+Every motion an importer makes goes through `ImportResult.add`, and `import_motion_file` checks
+each with `motion_json.checked_motion` (the motion-file reader's own checks: finite numbers, key
+times within the clip, a duration of 1 ms to an hour), so what is imported always validates;
+what cannot be is an InputError at the animation's place in the file.
 """
 
 from __future__ import annotations
@@ -16,11 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from studio.core.errors import Problem, Severity, SourceLocation, UsageError
+from studio.core.errors import InputError, Problem, Severity, SourceLocation, UsageError
 from studio.core.ids import slug
 from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.motion import KeyInterpolation, LoopMode, Motion, RotationCurve, TranslationCurve
+from studio.engine.motion_json import checked_motion
 from studio.engine.retarget import retarget
 from studio.formats.read import bvh, vrml97
 from studio.formats.read.humanoid_motion import (
@@ -38,6 +44,13 @@ MOVING_DEG = 5.0
 class ImportResult:
     motions: list[Motion] = field(default_factory=list)
     warnings: list[Problem] = field(default_factory=list)
+    places: list[SourceLocation] = field(default_factory=list)
+    """Where each motion comes from in its file (its TimeSensor; 1:1 for a BVH file)."""
+
+    def add(self, motion: Motion, place: SourceLocation) -> None:
+        """Add an imported motion; `place` is where errors about it point."""
+        self.motions.append(motion)
+        self.places.append(place)
 
 
 def _registration(rotations: dict[str, RotationCurve]) -> dict[str, int]:
@@ -63,6 +76,15 @@ def _from_vrml(
     translation = None
     skipped: set[str] = set()
     for track in anim.tracks:
+        if len(track.times) == 0:
+            warnings.append(
+                Problem(
+                    track.location,
+                    f"{track.interpolator or anim.name}: no keys; it moves nothing and is skipped",
+                    Severity.WARNING,
+                )
+            )
+            continue
         times = np.asarray(track.times, np.float64) * duration
         if track.channel == "rotation":
             if not skeleton.has(track.joint):
@@ -106,8 +128,11 @@ def _from_vrml(
 def _from_bvh(path: Path, result: ImportResult) -> None:
     motion = bvh.read(path)
     result.warnings.extend(motion.warnings)
-    moved = retarget(motion)
     place = SourceLocation(str(path), 1, 1)
+    try:
+        moved = retarget(motion)
+    except UsageError as e:  # a skeleton it cannot map: about the file, so at its start
+        raise InputError([Problem(place, str(e))]) from None
     result.warnings.extend(Problem(place, w, Severity.WARNING) for w in moved.warnings)
     frames = moved.rotations.shape[0]
     times = np.arange(frames, dtype=np.float64) * float(moved.frame_time_s)
@@ -116,7 +141,7 @@ def _from_bvh(path: Path, result: ImportResult) -> None:
         for i, j in enumerate(moved.joints)
     }
     duration = max(float(times[-1]), moved.frame_time_s)
-    result.motions.append(
+    result.add(
         Motion(
             name=_name(path.name.split(".")[0], ""),
             duration_s=duration,
@@ -128,7 +153,8 @@ def _from_bvh(path: Path, result: ImportResult) -> None:
             description=f"motion capture from {path.name}",
             loa=2,
             source=str(path),
-        )
+        ),
+        place,
     )
 
 
@@ -154,7 +180,7 @@ def _from_animations(
         result.warnings.extend(anim.warnings)
         m = _from_vrml(anim, joints, prefix, result.warnings)
         if m is not None:
-            result.motions.append(m)
+            result.add(m, anim.location)
 
 
 @dataclass(frozen=True)
@@ -203,4 +229,7 @@ def import_motion_file(path: Path | str) -> ImportResult:
     result = ImportResult()
     prefix = re.sub(r"[_\-]?h-?anim\b", "", p.name.lower().split(".")[0]) or "motion"
     importer.read(p, prefix, result)
+    whole_file = SourceLocation(str(p), 1, 1)
+    places = [*result.places, *[whole_file] * (len(result.motions) - len(result.places))]
+    result.motions = [checked_motion(m, at) for m, at in zip(result.motions, places, strict=False)]
     return result

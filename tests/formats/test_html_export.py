@@ -366,10 +366,13 @@ def test_play_runs_the_clock_with_the_speech_and_pause_stops_both(
     first = json.loads(browser.evaluate("document.getElementById('studio-data').textContent"))
     speech = first["sounds"][0]
     click(browser, "#studio-play")
-    # Asked inside the page, at the moment the clock is 0.2 s into the first line of speech.
+    # Asked inside the page, once the player has drawn a frame (and synced its audio) 0.2 s
+    # into the first line of speech: on a loaded machine a software-rendered frame can take
+    # longer than that, so the clock alone may be ahead of the last frame.
     t, paused, audio_time = browser.evaluate(
         f"new Promise(function (done) {{ var a = document.getElementById('{speech['id']}');"
-        f" (function check() {{ var t = studioPlayer.time();"
+        " (function check() { var t ="
+        " parseFloat(document.body.getAttribute('data-studio-time') || '0');"
         f" if (t > {speech['start_s'] + 0.2}) {{ done([t, a.paused, a.currentTime]); }}"
         " else { setTimeout(check, 10); } })(); })"
     )

@@ -14,7 +14,7 @@ from pathlib import Path
 from lxml import etree
 
 from studio.core.atomic import atomic_write_bytes
-from studio.core.errors import InputError, Problem, Severity, errors_only
+from studio.core.errors import InputError, Problem, Severity, SourceLocation, errors_only
 from studio.engine.library import builtin_library
 from studio.engine.motion_json import read_motion_text
 from studio.formats.eml.reader import LoadResult, read_source
@@ -40,10 +40,11 @@ def schema_problems(source: XmlSource) -> list[Problem]:
     problems: list[Problem] = []
     seen: set[tuple[int, str]] = set()
     for entry in rng.error_log:
-        found = source.root.getroottree().xpath(entry.path) if entry.path else []
-        element = found[0] if isinstance(found, list) and found else None
-        if isinstance(element, etree._Element):
+        element = _element_at(source, entry.path)
+        if element is not None:
             location = source.location(element)
+        elif entry.line > 0:
+            location = SourceLocation(source.name, entry.line, max(entry.column, 1))
         else:
             location = source.location_of_offset(0)
         key = (location.line, entry.message)
@@ -51,6 +52,20 @@ def schema_problems(source: XmlSource) -> list[Problem]:
             seen.add(key)
             problems.append(Problem(location, f"schema: {entry.message}"))
     return problems
+
+
+def _element_at(source: XmlSource, path: str | None) -> etree._Element | None:
+    """The element a schema error's path names; None where there is none or the path cannot be
+    evaluated (it holds a prefix the document declares but XPath does not know, as
+    `xi:include` does)."""
+    if not path:
+        return None
+    try:
+        found = source.root.getroottree().xpath(path)
+    except etree.XPathError:
+        return None
+    element = found[0] if isinstance(found, list) and found else None
+    return element if isinstance(element, etree._Element) else None
 
 
 def _load_motions(result: LoadResult, base: Path) -> None:

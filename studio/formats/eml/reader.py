@@ -19,12 +19,12 @@ from studio.core.time import TIME_ID_PATTERN
 from studio.engine.library import MotionLibrary
 from studio.formats.eml.clips import ClipReader
 from studio.formats.eml.values import Values
+from studio.formats.eml.versions import SCHEMA_VERSION, upgrade
 from studio.formats.xml_source import XmlSource
 from studio.model.allen import AllenRelation
 from studio.model.content import ID_PREFIX, AnimationContent
 from studio.model.kinds import BodyChannel, PropClass, TrackKind, VisemeSet
 from studio.model.project import (
-    SCHEMA_VERSION,
     Character,
     Clip,
     MotionRef,
@@ -418,5 +418,7 @@ def read_source(
     known_animations: frozenset[str] | None = None,
 ) -> LoadResult:
     """The project in `source`; `default_title` names it when its <head> has no <title>;
-    animations not in `known_animations` (when given) nor imported by the project are errors."""
+    animations not in `known_animations` (when given) nor imported by the project are errors.
+    A file of an older EML version is upgraded first (studio.formats.eml.versions)."""
+    upgrade(source.root)
     return EmlReader(source, default_title, known_animations).read()

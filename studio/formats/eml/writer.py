@@ -14,6 +14,7 @@ from lxml import etree
 from studio.core.time import format_number, format_seconds
 from studio.formats.eml.clips import ITEM_ELEMENT
 from studio.formats.eml.markup import write_markup
+from studio.formats.eml.versions import SCHEMA_VERSION
 from studio.model.content import (
     AnimationContent,
     CameraShotContent,
@@ -25,7 +26,6 @@ from studio.model.content import (
 )
 from studio.model.kinds import GestureCoords, Interpolation, TrackKind, Valence
 from studio.model.project import (
-    SCHEMA_VERSION,
     Clip,
     EmotionKey,
     ExpressionKey,

@@ -9,6 +9,7 @@ Rotation channels are degrees, composed in the order the CHANNELS line lists the
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -18,11 +19,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from studio.core.errors import InputError, Problem, Severity, SourceLocation
+from studio.core.files import read_input_bytes
 from studio.engine import quaternion as quat
 
 Float = NDArray[np.float64]
 Index = NDArray[np.int32]
 
+MAX_FILE_BYTES = 64 * 1024 * 1024
+"""BVH files larger than this are refused before they are read (about six minutes of 120 fps
+capture of a 60-joint skeleton; CMU's files are under 10 MB)."""
+FRAME_TIME_RANGE_S = (1e-4, 10.0)
+"""The frame times a file may give (10,000 fps to one frame in 10 s)."""
 CHANNEL_NAMES = frozenset(f"{axis}{kind}" for axis in "XYZ" for kind in ("position", "rotation"))
 _LINE_BREAK = re.compile(r"\r\n|\r|\n")
 _TOKEN = re.compile(r"\S+")
@@ -220,43 +227,11 @@ def _channels(tokens: _Tokens) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _joint_body(
-    tokens: _Tokens, joints: list[BvhJoint], name: str, parent: int, opened: _Token
-) -> None:
-    """Read `OFFSET`, `CHANNELS`, children and the closing brace of one joint."""
-    _expect(tokens, "OFFSET", f"first in joint {name!r}")
-    offset = _offset(tokens)
-    token = tokens.next("CHANNELS")
-    channels: tuple[str, ...] = ()
-    if token.text == "CHANNELS":
-        channels = _channels(tokens)
-        token = tokens.next(f"'}}' closing joint {name!r}")
-    index = len(joints)
-    joints.append(BvhJoint(name, parent, offset, channels))
-    while token.text != "}":
-        if token.text == "JOINT":
-            _joint(tokens, joints, token, index)
-        elif token.text == "End":
-            _expect(tokens, "Site", "after 'End'")
-            _expect(tokens, "{", "opening an End Site")
-            _expect(tokens, "OFFSET", "in an End Site")
-            site = _offset(tokens)
-            _expect(tokens, "}", "closing an End Site")
-            joints[index] = BvhJoint(name, parent, offset, channels, site)
-        elif token.text in ("MOTION", "ROOT"):
-            raise tokens.error(
-                token,
-                f"{token.text} inside joint {name!r}: its '{{' at {opened.line}:{opened.column}"
-                " is never closed",
-            )
-        else:
-            raise tokens.error(
-                token, f"expected JOINT, End Site or '}}' in joint {name!r}, not {token.text!r}"
-            )
-        token = tokens.next(f"'}}' closing joint {name!r}")
-
-
-def _joint(tokens: _Tokens, joints: list[BvhJoint], keyword: _Token, parent: int) -> None:
+def _open_joint(
+    tokens: _Tokens, joints: list[BvhJoint], keyword: _Token, parent: int
+) -> tuple[tuple[int, str, _Token], _Token]:
+    """Read a JOINT's (or the ROOT's) name, `{`, OFFSET and CHANNELS: the open joint (its index,
+    name and brace) and the token after them (a child, an End Site or the closing brace)."""
     name = tokens.rest_of_line(keyword).removesuffix("{").strip()
     if not name:
         raise tokens.error(keyword, f"{keyword.text} without a name")
@@ -265,7 +240,53 @@ def _joint(tokens: _Tokens, joints: list[BvhJoint], keyword: _Token, parent: int
         if tokens.last.text.endswith("{")
         else _expect(tokens, "{", f"after {keyword.text} {name}")
     )
-    _joint_body(tokens, joints, name, parent, brace)
+    _expect(tokens, "OFFSET", f"first in joint {name!r}")
+    offset = _offset(tokens)
+    token = tokens.next("CHANNELS")
+    channels: tuple[str, ...] = ()
+    if token.text == "CHANNELS":
+        channels = _channels(tokens)
+        token = tokens.next(f"'}}' closing joint {name!r}")
+    joints.append(BvhJoint(name, parent, offset, channels))
+    return (len(joints) - 1, name, brace), token
+
+
+def _joints(tokens: _Tokens, root: _Token) -> list[BvhJoint]:
+    """Every joint under the ROOT, parents first. A stack of open joints, not recursion, so any
+    depth of JOINT blocks reads (a file of 1,000 nested JOINTs is as good as a flat one)."""
+    joints: list[BvhJoint] = []
+    opened, token = _open_joint(tokens, joints, root, -1)
+    stack = [opened]
+    while True:
+        index, name, brace = stack[-1]
+        if token.text == "}":
+            stack.pop()
+            if not stack:
+                return joints
+            token = tokens.next(f"'}}' closing joint {stack[-1][1]!r}")
+            continue
+        if token.text == "JOINT":
+            opened, token = _open_joint(tokens, joints, token, index)
+            stack.append(opened)
+            continue
+        if token.text == "End":
+            _expect(tokens, "Site", "after 'End'")
+            _expect(tokens, "{", "opening an End Site")
+            _expect(tokens, "OFFSET", "in an End Site")
+            site = _offset(tokens)
+            _expect(tokens, "}", "closing an End Site")
+            joints[index] = dataclasses.replace(joints[index], end_site=site)
+        elif token.text in ("MOTION", "ROOT"):
+            raise tokens.error(
+                token,
+                f"{token.text} inside joint {name!r}: its '{{' at {brace.line}:{brace.column}"
+                " is never closed",
+            )
+        else:
+            raise tokens.error(
+                token, f"expected JOINT, End Site or '}}' in joint {name!r}, not {token.text!r}"
+            )
+        token = tokens.next(f"'}}' closing joint {name!r}")
 
 
 def _hierarchy(tokens: _Tokens) -> tuple[list[BvhJoint], _Token]:
@@ -276,8 +297,7 @@ def _hierarchy(tokens: _Tokens) -> tuple[list[BvhJoint], _Token]:
     root = tokens.next("ROOT")
     if root.text != "ROOT":
         raise tokens.error(root, f"expected ROOT after HIERARCHY, not {root.text!r}")
-    joints: list[BvhJoint] = []
-    _joint(tokens, joints, root, -1)
+    joints = _joints(tokens, root)
     token = tokens.next_or_none()
     if token is None:
         raise tokens.error(tokens.end(), "the file has no MOTION section")
@@ -294,7 +314,12 @@ def _hierarchy(tokens: _Tokens) -> tuple[list[BvhJoint], _Token]:
 
 def _header_value(lines: list[str], number: int, key: str, name: str) -> tuple[str, int]:
     """The value text and its column on a `Frames:` / `Frame Time:` line (1-based number)."""
-    line = lines[number - 1] if number <= len(lines) else ""
+    if number > len(lines):
+        last = lines[-1]
+        raise InputError.at(
+            name, len(lines), len(last.rstrip()) + 1, f"the file ends where '{key}:' was expected"
+        )
+    line = lines[number - 1]
     match = _HEADER.match(line)
     if match is None or re.sub(r"\s+", " ", match.group(1)).lower() != key.lower():
         column = len(line) - len(line.lstrip()) + 1
@@ -314,6 +339,8 @@ def _motion_header(lines: list[str], motion: _Token, name: str) -> tuple[int, fl
             name, line, column, f"the frame count must be a whole number, not {text!r}"
         )
     count = int(text)
+    if count == 0:
+        raise InputError.at(name, line, column, "'Frames: 0': the file holds no motion")
     text, column = _header_value(lines, line + 1, "Frame Time", name)
     try:
         frame_time_s = float(text)
@@ -321,9 +348,17 @@ def _motion_header(lines: list[str], motion: _Token, name: str) -> tuple[int, fl
         raise InputError.at(
             name, line + 1, column, f"the frame time must be a number, not {text!r}"
         ) from None
+    low_s, high_s = FRAME_TIME_RANGE_S
     if not (np.isfinite(frame_time_s) and frame_time_s > 0.0):
         raise InputError.at(
             name, line + 1, column, f"the frame time must be positive, not {text!r}"
+        )
+    if not low_s <= frame_time_s <= high_s:
+        raise InputError.at(
+            name,
+            line + 1,
+            column,
+            f"the frame time must lie within {low_s:g} to {high_s:g} s, not {text!r}",
         )
     return count, frame_time_s, line + 2
 
@@ -400,10 +435,11 @@ def parse(text: str, name: str) -> BvhMotion:
 
 
 def read(path: Path | str) -> BvhMotion:
-    """Read a BVH file from disk (UTF-8, or Latin-1 where it is not valid UTF-8)."""
+    """Read a BVH file from disk (UTF-8, or Latin-1 where it is not valid UTF-8); a file over
+    MAX_FILE_BYTES is refused before it is read."""
     path = Path(path)
     try:
-        data = path.read_bytes()
+        data = read_input_bytes(path, MAX_FILE_BYTES)
     except OSError as error:
         raise InputError.at(str(path), 1, 1, f"cannot read the file: {error.strerror}") from None
     try:

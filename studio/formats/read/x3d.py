@@ -29,6 +29,7 @@ from studio.formats.read.humanoid_motion import (
     humanoid_joints,
 )
 from studio.formats.read.vrml97.nodes import FieldValue, Route, VrmlNode, VrmlScene
+from studio.formats.read.vrml97.reader import MAX_NESTING
 from studio.formats.xml_source import MAX_FILE_BYTES, XmlSource, index_elements
 
 _SKIPPED = frozenset(
@@ -179,6 +180,7 @@ class _SceneBuilder:
         self._prefixes = _def_prefixes(source.root)
         self._scopes: list[_Scope] = [_Scope()]
         self._proto_nodes: list[VrmlNode] = []
+        self._depth = 0
 
     def warn(self, element: etree._Element, message: str, attribute: str | None = None) -> None:
         self.warnings.append(self.source.problem(element, message, attribute, Severity.WARNING))
@@ -223,6 +225,7 @@ class _SceneBuilder:
             return found
         kind = _local(element)
         node = VrmlNode(kind, def_name=element.get("DEF"), location=self.source.location(element))
+        self._enter(element)
         self._fields(element, node)
         if kind in JOINT_TYPES:
             node.fields["name"] = self._joint_name(element)
@@ -231,7 +234,15 @@ class _SceneBuilder:
         if node.def_name:
             self._define(element, node.def_name, node, scope)
         self._children(element, node, scope)
+        self._depth -= 1
         return node
+
+    def _enter(self, element: etree._Element) -> None:
+        """One level deeper (a node or a ProtoDeclare), refused beyond MAX_NESTING."""
+        if self._depth >= MAX_NESTING:
+            message = f"nodes and prototypes are nested more than {MAX_NESTING} deep here"
+            raise InputError([self.source.problem(element, message)])
+        self._depth += 1
 
     def _define(self, element: etree._Element, name: str, node: VrmlNode, scope: _Scope) -> None:
         earlier = scope.defs.get(name)
@@ -323,7 +334,9 @@ class _SceneBuilder:
         self._scopes.append(scope)
         body = next((p for p in _elements(element) if _local(p) == "ProtoBody"), None)
         if body is not None:
+            self._enter(element)
             nodes = self._children(body, VrmlNode("ProtoBody"), scope).get("children")
+            self._depth -= 1
             self._proto_nodes.extend(_nodes(nodes))
 
     def _connect(self, is_element: etree._Element, node: VrmlNode, scope: _Scope) -> None:

@@ -9,6 +9,7 @@ things (unknown node types, ROUTEs to nowhere) are warnings on `scene.warnings`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,8 +30,11 @@ from studio.formats.read.vrml97.nodes import (
 )
 from studio.formats.read.vrml97.tokens import EOF, NAME, NUMBER, PUNCT, STRING, Token, number_value
 
-MAX_NESTING = 200
-"""Nodes nested deeper than this are refused (an H-Anim figure with fingers nests ~60 deep)."""
+MAX_NESTING = 100
+"""Nodes and PROTO bodies nested deeper than this, together, are refused (an H-Anim figure with
+fingers nests ~60 deep). Each level costs the parser about six Python frames, so 100 levels
+stay well inside Python's default limit of 1,000 (a RecursionError is still caught, as a
+backstop, and named at the token the parser stood at)."""
 # fmt: off
 _KEYWORDS = frozenset(
     {
@@ -163,12 +167,16 @@ class _Parser:
 
     def node_body(self, type_tok: Token, scope: _Scope) -> VrmlNode:
         opener = self.expect_punct("{", f"after the node type {type_tok.text}")
-        if self._depth >= MAX_NESTING:
-            raise self.error(type_tok, f"nodes are nested more than {MAX_NESTING} deep here")
-        self._depth += 1
+        self.enter(type_tok)
         node = self.node_fields(type_tok, opener, scope)
         self._depth -= 1
         return node
+
+    def enter(self, tok: Token) -> None:
+        """One level deeper (a node or a PROTO body), refused beyond MAX_NESTING."""
+        if self._depth >= MAX_NESTING:
+            raise self.error(tok, f"nodes and PROTOs are nested more than {MAX_NESTING} deep here")
+        self._depth += 1
 
     def node_fields(self, type_tok: Token, opener: Token, scope: _Scope) -> VrmlNode:
         node = VrmlNode(type_tok.text, location=self.loc(type_tok))
@@ -248,7 +256,10 @@ class _Parser:
         i = self.pos
         out: list[float] = []
         while toks[i].kind == NUMBER:
-            out.append(number_value(toks[i].text))
+            value = number_value(toks[i].text)
+            if not math.isfinite(value):
+                raise self.error(toks[i], f"{toks[i].text[:40]!r} is too large to be a number")
+            out.append(value)
             i += 1
         self.pos = i
         return out
@@ -310,9 +321,11 @@ class _Parser:
         name = self.expect_name("a name after PROTO")
         decl = ProtoDecl(name.text, self.interface(scope, defaults=True), self.loc(name))
         body = _Scope(parent=scope, proto=decl)
+        self.enter(name)
         decl.body = self.statements(
             body, self.expect_punct("{", f"to open the body of {name.text}")
         )
+        self._depth -= 1
         decl.routes, decl.defs, decl.protos = body.routes, body.defs, body.protos
         self.declare(scope, name, decl)
 
@@ -377,7 +390,11 @@ def parse(text: str, name: str) -> VrmlScene:
     """Parse VRML97 `text` (named `name` in messages)."""
     parser = _Parser(vrml_tokens.tokenize(text, name), name)
     scope = _Scope()
-    nodes = parser.statements(scope, None)
+    try:
+        nodes = parser.statements(scope, None)
+    except RecursionError:
+        tok = parser.toks[parser.pos]
+        raise parser.error(tok, "nested too deeply to read here") from None
     return VrmlScene(name, nodes, scope.protos, scope.routes, scope.defs, parser.warnings)
 
 

@@ -8,6 +8,7 @@ refuses. Commas are white space in VRML97; strings are decoded (`\\"` and `\\\\`
 
 from __future__ import annotations
 
+import math
 import re
 import zlib
 from pathlib import Path
@@ -121,11 +122,16 @@ def tokenize(text: str, file: str) -> list[Token]:
 
 
 def number_value(text: str) -> float:
-    """The value of a NUMBER token (decimal, exponent or 0x hexadecimal)."""
+    """The value of a NUMBER token (decimal, exponent or 0x hexadecimal); inf where it is too
+    large for a float (the parser refuses it, at its place)."""
     try:
         return float(text)
     except ValueError:
+        pass
+    try:
         return float(int(text, 16))
+    except (OverflowError, ValueError):
+        return math.inf
 
 
 def read_source(path: Path | str) -> bytes:

@@ -1,0 +1,14 @@
+"""Fuzzing the bvh reader (issue 20): 40 seeded mutants of the reference files, the examples
+and small generated inputs (benchmarks/fuzz.py's mutator; `python -m benchmarks.fuzz --reader
+bvh` runs it for longer). Each must give a located error or a project that validates."""
+
+from __future__ import annotations
+
+from benchmarks.fuzz import fuzz, readers
+
+
+def test_bvh_mutants_give_located_errors_or_valid_projects() -> None:
+    tally = fuzz(readers()["bvh"], seed=20, cases=40, seconds=None)
+    assert tally.findings == []
+    assert tally.cases >= 40
+    assert tally.outcomes.get("error", 0) > 0 and tally.outcomes.get("project", 0) > 0
