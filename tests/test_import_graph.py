@@ -9,14 +9,7 @@ from pathlib import Path
 
 from tools.import_graph import DOC, cycles, diagram_blocks, documented, import_graph
 
-KNOWN_CYCLES: frozenset[frozenset[str]] = frozenset(
-    {
-        # The window's cycle (issue 17, "The window's cycle"): being taken apart by helper H7
-        # (settings and names in their own module, file actions an object given the session).
-        # Remove this entry when that lands; the test then holds the window to no cycle too.
-        frozenset({"studio.ui.app", "studio.ui.main_window", "studio.ui.window_dialogs"}),
-    }
-)
+KNOWN_CYCLES: frozenset[frozenset[str]] = frozenset()
 """Cycles being taken apart elsewhere, each as the set of its modules."""
 
 

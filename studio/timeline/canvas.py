@@ -1,6 +1,7 @@
 """The timeline's canvas: one lane per track on a pyqtgraph plot, a time ruler, a draggable
-playhead, zoom and pan, and selection; what each lane shows is rebuilt from the session after
-every change. `TimelineView` (view.py) adds the gestures that become edits.
+playhead, zoom and pan, selection, and a scroll bar for the lanes with the top lanes'
+character header kept in view (lane_scroll.py); what each lane shows is rebuilt from the
+session after every change. `TimelineView` (view.py) adds the gestures that become edits.
 
 The speech lane draws each clip's synthesised waveform behind its words (`show_waveforms`);
 the envelopes are built once per clip and kept while its audio is unchanged. The colours come
@@ -13,8 +14,8 @@ from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any, Protocol
 
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QWheelEvent
+from PySide6.QtCore import QEvent, QPointF, QRect, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QResizeEvent, QWheelEvent
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
 from studio.edit import Command
@@ -23,6 +24,7 @@ from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.timeline.axes import LaneAxis, TimeAxis
 from studio.timeline.items import LANE_FILL, LaneItem
+from studio.timeline.lane_scroll import LaneScrollBar, StickyHeader, sticky_label
 from studio.timeline.lanes import (
     Lane,
     LaneContent,
@@ -102,6 +104,8 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         self.band = QGraphicsRectItem()  # the rubber band, in view coordinates
         self.band.setZValue(15)
         self.band.setVisible(False)
+        self.lane_scroll = LaneScrollBar(self, self.scroll_to_row)
+        self.sticky = StickyHeader(self.viewport())
         for item in (self.ghost, self.links, self.playhead, self.band):
             self.plot.addItem(item, ignoreBounds=True)
         self._apply_colours()
@@ -139,6 +143,7 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
             axis.setTextPen(cosmetic_pen(c.axis_text))
             axis.picture = None
             axis.update()
+        self.sticky.set_colours(c)
         for overlay in (self.ghost, self.links):
             overlay.colours = c
             overlay.update()
@@ -190,7 +195,7 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         self.view_box.setLimits(yMin=0, yMax=max(1, len(lanes)))
         self._top_row = 0.0
         self.fit_rows()
-        # A few lanes always show; the rest scroll (Shift+wheel).
+        # A few lanes always show; the rest scroll (the bar beside them, or Shift+wheel).
         line = self._row_px()
         self.setMinimumHeight(min(len(lanes), MIN_VISIBLE_LANES) * line + 3 * line)
 
@@ -212,11 +217,30 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         top = min(max(0.0, getattr(self, "_top_row", 0.0)), count - shown)
         self._top_row = top
         self.view_box.setYRange(top, top + shown, padding=0)
+        self.lane_scroll.show_rows(top, shown, len(self.lanes))
+        self._pin_header(top, shown)
+
+    def _pin_header(self, top_row: float, rows_shown: float) -> None:
+        """Keep the top lanes' character header over their names while it is scrolled away."""
+        box = self.mapFromScene(self.view_box.sceneBoundingRect()).boundingRect()
+        axis = self.mapFromScene(self.lane_axis.sceneBoundingRect()).boundingRect()
+        row_px = max(1, round(box.height() / max(rows_shown, 1e-9)))
+        where = QRect(axis.left(), box.top(), axis.width(), row_px)
+        self.sticky.pin(sticky_label(self.lanes, top_row), where)
 
     def scroll_rows(self, rows: float) -> None:
         """Scroll the lanes by `rows` (down when positive), within the first and last."""
-        self._top_row = getattr(self, "_top_row", 0.0) + rows
+        self.scroll_to_row(getattr(self, "_top_row", 0.0) + rows)
+
+    def scroll_to_row(self, top_row: float) -> None:
+        """Show the lanes from `top_row` down (kept within the first and the last)."""
+        self._top_row = top_row
         self.fit_rows()
+
+    def resizeEvent(self, ev: QResizeEvent) -> None:
+        super().resizeEvent(ev)
+        if hasattr(self, "lane_scroll"):  # pyqtgraph resizes the view as it is set up
+            self.lane_scroll.place()
 
     def wheelEvent(self, ev: QWheelEvent) -> None:
         """Shift+wheel scrolls the lanes; the wheel alone zooms time, as before."""

@@ -3,7 +3,7 @@ table, face sliders, director, composer, preview, history, project tree), menus 
 opening and saving EML, autosave and recovery, imports off the GUI thread.
 
 The window only wires things together: edits go through the session as commands. Every dialog
-goes through a small method (`_show_error`, `_ask_open_path`, ...) so tests can answer it.
+goes through a small method (`show_error`, `ask_open_path`, ...) so tests can answer it.
 """
 
 from __future__ import annotations
@@ -29,12 +29,14 @@ from studio.engine.library import MotionLibrary
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.model.summary import summarize
+from studio.pipeline.exports import ExportRequest
 from studio.timeline.view import TimelineView
-from studio.ui.app import APP_NAME, FileActions, settings
+from studio.ui.app_settings import APP_NAME, settings
 from studio.ui.composer_box import ComposerBox
 from studio.ui.director_panel import DirectorPanel
 from studio.ui.export_dialog import FORMATS
 from studio.ui.face_sliders import FaceSliders
+from studio.ui.file_actions import FileActions
 from studio.ui.jobs import BackgroundJob
 from studio.ui.library_dock import LibraryPanel
 from studio.ui.playback import Playback
@@ -82,7 +84,7 @@ def _is_speech(project: Project, clip_id: str) -> bool:
         return False
 
 
-class MainWindow(WindowDialogs, FileActions, QMainWindow):
+class MainWindow(WindowDialogs, QMainWindow):
     """The studio window on one session (a project and the file it came from, if any)."""
 
     def __init__(
@@ -97,8 +99,8 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.setObjectName("mainWindow")
         self.resize(1280, 800)
         self.session = Session(project, path, library, self)
-        self._load_warnings = list(warnings)
-        self.job: BackgroundJob | None = None
+        self.files = FileActions(self.session, self, self)
+        self.files.load_warnings = list(warnings)
         self.undo_stack = self.session.stack
         self.undo_stack.cleanChanged.connect(self._on_clean_changed)
         self.transport = Playback(self.session, self)
@@ -111,7 +113,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.autosave_timer = QTimer(self)  # its interval is a preference (_restore_layout)
         self.autosave_timer.timeout.connect(self.autosave)
         self._restore_layout()
-        self._refresh()
+        self.refresh()
 
     # -- what is open --------------------------------------------------------------------
     @property
@@ -123,9 +125,18 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         return self.session.path
 
     @property
+    def job(self) -> BackgroundJob | None:
+        """The work running in the background (import, export, speech), if any."""
+        return self.files.job
+
+    @job.setter
+    def job(self, job: BackgroundJob | None) -> None:
+        self.files.job = job
+
+    @property
     def warnings(self) -> list[str]:
         """The load's warnings and the schedule's, as `studio info` lists them."""
-        info = summarize(self.project, self.session.schedule, self._load_warnings)
+        info = summarize(self.project, self.session.schedule, self.files.load_warnings)
         texts: list[str] = info["warnings"]
         return texts
 
@@ -214,7 +225,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.timeline.playheadMoved.connect(s.set_playhead)
         self.timeline.message.connect(self.say)
         self.timeline.selectionChanged.connect(s.select)
-        self.timeline.filesDropped.connect(lambda paths: [self.import_file(p) for p in paths])
+        self.timeline.filesDropped.connect(lambda paths: [self.files.import_file(p) for p in paths])
         s.speech_timer.started.connect(self._on_speech_job)
         jobs = self.composer.jobs
         jobs.started.connect(self._on_spoken_job)
@@ -230,19 +241,19 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         if self.job is not None and self.job.running:
             return  # the other work keeps the bar; the speech is estimated meanwhile
         self.job = job
-        job.done.connect(self._job_over)
+        job.done.connect(self.job_over)
         job.done.connect(lambda _n: self.say("Speech synthesised; timed as spoken"))
-        job.error.connect(self._job_over)
+        job.error.connect(self.job_over)
         job.error.connect(lambda e: self.say(f"Speech synthesis failed: {e}"))
-        job.cancelled.connect(self._job_over)
-        self._show_progress(job.title)
+        job.cancelled.connect(self.job_over)
+        self.show_progress(job.title)
 
     def _on_spoken_job(self, job: BackgroundJob) -> None:
         """A composition or lip-sync is being planned: show it; Cancel drops it."""
         self.job = job
         for signal in (job.done, job.error, job.cancelled):
-            signal.connect(self._job_over)
-        self._show_progress(job.title)
+            signal.connect(self.job_over)
+        self.show_progress(job.title)
 
     def _on_composed(self, changed: bool) -> None:
         if changed:  # what was added shows at once, wherever it landed
@@ -251,8 +262,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
     def lipsync(self, clip_ids: Sequence[str] | None = None) -> BackgroundJob | None:
         """Speech ▸ Lip-sync: speak the lines (the selected speech clips, or every one), keep
         the relations and set their viseme keys, as `studio speak` does; one undo step."""
-        if self.job is not None and self.job.running:
-            self.say("Wait for the work in progress, or cancel it")
+        if self.files.busy():
             return None
         return self.composer.jobs.lipsync(clip_ids)
 
@@ -309,11 +319,11 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.redo_action.setEnabled(False)
         for action, slot in [
             (self.new_action, self.new_project),
-            (self.open_action, self._on_open),
+            (self.open_action, self.files.ask_and_open),
             (self.save_action, self.save),
             (self.save_as_action, self.save_as),
-            (self.import_action, self._on_import),
-            (self.export_action, lambda: self._on_export()),
+            (self.import_action, self.files.ask_and_import),
+            (self.export_action, lambda: self.files.ask_and_export()),
             (self.quit_action, self.close),
             (self.delete_action, self.timeline.delete_selection),
             (self.fit_action, self.timeline.zoom_to_fit),
@@ -329,7 +339,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         file_menu = bar.addMenu("&File")
         self.recent_menu = file_menu.addMenu("Open &Recent")
         self.recent_menu.setToolTipsVisible(True)
-        self.recent_menu.aboutToShow.connect(self._fill_recent)
+        self.recent_menu.aboutToShow.connect(lambda: self.files.fill_recent(self.recent_menu))
         file_menu.insertAction(self.recent_menu.menuAction(), self.open_action)
         file_menu.insertAction(self.open_action, self.new_action)
         file_menu.addActions([self.save_action, self.save_as_action])
@@ -341,7 +351,7 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
             action = export_menu.addAction(text.split(" (")[0] + "…")
             action.setToolTip(tip)
             action.setObjectName(f"export {key}")
-            action.triggered.connect(lambda _c=False, k=key: self._on_export(k))
+            action.triggered.connect(lambda _c=False, k=key: self.files.ask_and_export(k))
         export_menu.setToolTipsVisible(True)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
@@ -388,6 +398,17 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         if text:
             self.statusBar().showMessage(text, STATUS_MESSAGE_MS)
 
+    def show_progress(self, title: str) -> None:
+        """The progress bar and its Cancel button, for work running in the background."""
+        self.progress.setFormat(title)
+        self.progress.show()
+        self.cancel_button.show()
+        self.say(title)
+
+    def job_over(self, *_: object) -> None:
+        self.progress.hide()
+        self.cancel_button.hide()
+
     def _on_clean_changed(self, clean: bool) -> None:
         self.setWindowModified(not clean)
 
@@ -410,13 +431,13 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         self.timeline.zoom_to_fit()
         self.timeline.select([])
         self.tree.show_project(self.project, self.session.schedule)
-        self._refresh()
+        self.refresh()
 
     def _on_playhead(self, t: float) -> None:
         self.timeline.set_playhead(t)
         self._time_label.setText(f"{t:.2f} s")
 
-    def _refresh(self) -> None:
+    def refresh(self) -> None:
         self.setWindowTitle(window_title(self.project))
         self.setWindowFilePath(str(self.path) if self.path else "")
         self.setWindowModified(not self.undo_stack.isClean())
@@ -446,12 +467,37 @@ class MainWindow(WindowDialogs, FileActions, QMainWindow):
         stored.setValue("window/state", self.saveState())
         stored.sync()
 
+    # -- the file work (FileActions), as the menus and tests know it ----------------------
+    def new_project(self) -> None:
+        self.files.new_project()
+
+    def open_path(self, path: Path) -> bool:
+        return self.files.open_path(path)
+
+    def save(self) -> bool:
+        return self.files.save()
+
+    def save_as(self) -> bool:
+        return self.files.save_as()
+
+    def save_to(self, path: Path) -> bool:
+        return self.files.save_to(path)
+
+    def autosave(self) -> Path | None:
+        return self.files.autosave()
+
+    def export_to(self, request: ExportRequest) -> BackgroundJob | None:
+        return self.files.export_to(request)
+
+    def cancel_job(self) -> None:
+        self.files.cancel_job()
+
     def closeEvent(self, event: QCloseEvent) -> None:
-        if self._may_discard_changes():
+        if self.may_discard_changes():
             self.cancel_job()
             self.save_layout()
             self.autosave_timer.stop()
-            self.discard_autosave()
+            self.files.discard_autosave()
             event.accept()
         else:
             event.ignore()

@@ -1,5 +1,5 @@
 """The main window's dialogs, each behind a small method that tests answer instead of a
-person (`_show_error`, `_ask_open_path`, ...), and applying the preferences."""
+person (`show_error`, `ask_open_path`, ...), and applying the preferences."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from studio import __version__
 from studio.model.project import Project
 from studio.pipeline.exports import ExportRequest
 from studio.pipeline.motion_import import MOTION_SUFFIXES
-from studio.ui.app import APP_NAME, settings
+from studio.ui.app_settings import APP_NAME, settings
 from studio.ui.preferences import Preferences, PreferencesDialog
 from studio.ui.theme import apply_theme
 
@@ -32,7 +32,7 @@ class WindowDialogs(QMainWindow):
     autosave_timer: QTimer
     preferences: Preferences
 
-    if TYPE_CHECKING:  # only declared: defining them here would hide MainWindow's and FileActions'
+    if TYPE_CHECKING:  # only declared: defining them here would hide MainWindow's
 
         @property
         def path(self) -> Path | None: ...
@@ -43,19 +43,19 @@ class WindowDialogs(QMainWindow):
     def _start_folder(self) -> str:
         return str(self.path.parent) if self.path else str(Path.cwd())
 
-    def _ask_open_path(self) -> Path | None:
+    def ask_open_path(self) -> Path | None:
         name, _ = QFileDialog.getOpenFileName(
             self, "Open project", self._start_folder(), EML_FILTER
         )
         return Path(name) if name else None
 
-    def _ask_import_path(self) -> Path | None:
+    def ask_import_path(self) -> Path | None:
         name, _ = QFileDialog.getOpenFileName(
             self, "Import animation", self._start_folder(), MOTION_FILTER
         )
         return Path(name) if name else None
 
-    def _ask_export(self, only: str | None = None) -> ExportRequest | None:
+    def ask_export(self, only: str | None = None) -> ExportRequest | None:
         from studio.ui.export_dialog import ExportDialog
 
         base = self.path if self.path else Path(self._start_folder()) / "untitled.wrl"
@@ -64,13 +64,13 @@ class WindowDialogs(QMainWindow):
             return None
         return dialog.request()
 
-    def _show_warnings(self, title: str, lines: list[str]) -> None:
+    def show_warnings(self, title: str, lines: list[str]) -> None:
         box = QMessageBox(QMessageBox.Icon.Warning, title, "\n".join(lines[:20]), parent=self)
         if len(lines) > 20:
             box.setDetailedText("\n".join(lines))
         box.open()  # not modal: the studio goes on while the user reads
 
-    def _ask_save_path(self) -> Path | None:
+    def ask_save_path(self) -> Path | None:
         start = str(self.path) if self.path else self._start_folder()
         name, _ = QFileDialog.getSaveFileName(self, "Save project as", start, EML_FILTER)
         if not name:
@@ -92,7 +92,7 @@ class WindowDialogs(QMainWindow):
             QMessageBox.StandardButton.Save,
         )
 
-    def _ask_recover(self, path: Path, autosave: Path) -> bool:
+    def ask_recover(self, path: Path, autosave: Path) -> bool:
         answer = QMessageBox.question(
             self,
             "Recover unsaved work?",
@@ -101,7 +101,7 @@ class WindowDialogs(QMainWindow):
         )
         return answer == QMessageBox.StandardButton.Yes
 
-    def _show_error(self, title: str, text: str) -> None:
+    def show_error(self, title: str, text: str) -> None:
         QMessageBox.critical(self, title, text)
 
     def _show_about(self) -> None:
@@ -153,7 +153,7 @@ class WindowDialogs(QMainWindow):
         axis.picture = None  # pyqtgraph keeps the drawn ruler until this is cleared
         axis.update()
 
-    def _may_discard_changes(self) -> bool:
+    def may_discard_changes(self) -> bool:
         """True when nothing unsaved would be lost, after asking the user if needed."""
         if not self.isWindowModified():
             return True

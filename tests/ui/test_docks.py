@@ -14,7 +14,7 @@ from studio.formats import eml
 from studio.formats.eml.writer import to_bytes
 from studio.model.project import Project, VisemeKey
 from studio.timeline.view import ANIMATION_MIME
-from studio.ui.app import autosave_path
+from studio.ui.app_settings import autosave_path
 from studio.ui.composer_box import find_compose
 from studio.ui.library_dock import NAME_ROLE
 from studio.ui.main_window import MainWindow
@@ -40,10 +40,10 @@ class QuietWindow(MainWindow):
         self.errors: list[tuple[str, str]] = []
         self.recover_answer = False
 
-    def _show_error(self, title: str, text: str) -> None:
+    def show_error(self, title: str, text: str) -> None:
         self.errors.append((title, text))
 
-    def _ask_recover(self, path: Path, autosave: Path) -> bool:
+    def ask_recover(self, path: Path, autosave: Path) -> bool:
         return self.recover_answer
 
     def _ask_unsaved(self) -> QMessageBox.StandardButton:

@@ -34,13 +34,13 @@ class ExportingWindow(MainWindow):
         self.answer: ExportRequest | None = None
         self.asked_for: list[str | None] = []
 
-    def _show_error(self, title: str, text: str) -> None:
+    def show_error(self, title: str, text: str) -> None:
         self.errors.append((title, text))
 
-    def _show_warnings(self, title: str, lines: list[str]) -> None:
+    def show_warnings(self, title: str, lines: list[str]) -> None:
         self.warned.append((title, lines))
 
-    def _ask_export(self, only: str | None = None) -> ExportRequest | None:
+    def ask_export(self, only: str | None = None) -> ExportRequest | None:
         self.asked_for.append(only)
         return self.answer
 

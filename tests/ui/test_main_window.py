@@ -40,10 +40,10 @@ class RecordingWindow(MainWindow):
         self.save_answer: Path | None = None
         self.unsaved_answer = QMessageBox.StandardButton.Cancel
 
-    def _show_error(self, title: str, text: str) -> None:
+    def show_error(self, title: str, text: str) -> None:
         self.errors.append((title, text))
 
-    def _ask_save_path(self) -> Path | None:
+    def ask_save_path(self) -> Path | None:
         return self.save_answer
 
     def _ask_unsaved(self) -> QMessageBox.StandardButton:

@@ -17,7 +17,8 @@ from PySide6.QtWidgets import QApplication, QDialogButtonBox, QLabel, QWidget
 from pytestqt.qtbot import QtBot
 
 from studio.model.project import Project
-from studio.ui.app import settings, start_window
+from studio.ui.app import start_window
+from studio.ui.app_settings import settings
 from studio.ui.main_window import MainWindow
 from studio.ui.preferences import (
     AUTOSAVE_KEY,
