@@ -42,7 +42,7 @@ from studio.director.tracking import FigureTracks, tracks_for
 from studio.engine import quaternion as quat
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import builtin_library
-from studio.engine.props import UnknownPropError, catalogue, rest_transform
+from studio.engine.props import catalogued, rest_transform
 from studio.engine.sites import body_sites
 from studio.model.content import AnimationContent
 from studio.model.kinds import PropClass
@@ -194,13 +194,8 @@ def _figure_box(character: Character) -> tuple[Float, Float, Float]:
 def _prop_boxes(project: Project) -> list[tuple[str, Float, Float, Float]]:
     """(name, centre, half extents, axes (3, 3)) of each primitive of the big and stage props,
     at rest: placed at the prop's position and turned with its heading."""
-    known = catalogue()
     out = []
-    for prop in project.props:
-        try:
-            entry = known.resolve(prop.kind).entry
-        except UnknownPropError:
-            continue
+    for prop, entry in catalogued(project.props):
         if entry.prop_class is PropClass.SMALL:
             continue
         name = f"the {prop.name or prop.kind}"

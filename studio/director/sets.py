@@ -19,8 +19,7 @@ from numpy.typing import NDArray
 from studio.engine.props import (
     PropEntry,
     RigidTransform,
-    UnknownPropError,
-    catalogue,
+    catalogued,
     rest_transform,
 )
 from studio.model.project import Project
@@ -98,13 +97,8 @@ def _bounds(entry: PropEntry) -> tuple[tuple[float, float], float] | None:
 
 def filmed_sets(project: Project) -> tuple[FilmedSet, ...]:
     """The project's interior sets, each with the region a camera filming in it may use."""
-    known = catalogue()
     out = []
-    for prop in project.props:
-        try:
-            entry = known.resolve(prop.kind).entry
-        except UnknownPropError:
-            continue
+    for prop, entry in catalogued(project.props):
         if not (entry.is_set and entry.is_interior):
             continue
         bounds = _bounds(entry)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from importlib import resources
@@ -367,6 +367,16 @@ def catalogue() -> PropCatalogue:
     data = json.loads(text)
     entries = {kind: _entry(kind, raw) for kind, raw in data["props"].items()}
     return PropCatalogue(entries, dict(data.get("hypernyms", {})))
+
+
+def catalogued(props: Iterable[Prop]) -> Iterator[tuple[Prop, PropEntry]]:
+    """Each prop with its catalogue entry (props of kinds the catalogue lacks are left out)."""
+    known = catalogue()
+    for prop in props:
+        try:
+            yield prop, known.resolve(prop.kind).entry
+        except UnknownPropError:
+            continue
 
 
 class ApproachSite(NamedTuple):

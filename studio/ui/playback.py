@@ -26,7 +26,7 @@ from studio.model.content import MusicContent, SpeechContent
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.ui.session import Session
-from studio.ui.shortcuts import Transport
+from studio.ui.shuttle import Shuttle
 
 if TYPE_CHECKING:
     from studio.director.music import MusicLibrary
@@ -193,7 +193,7 @@ def has_audio_output() -> bool:
     return bool(QMediaDevices.audioOutputs())
 
 
-class Playback(Transport):
+class Playback(Shuttle):
     """The transport with sound. `notice(text)` for the status bar; `playing_changed(bool)`."""
 
     notice = Signal(str)
