@@ -35,7 +35,7 @@ from studio.model.content import SpeechContent
 from studio.model.project import Clip
 from studio.timeline.canvas import EditTarget, TimelineCanvas
 from studio.timeline.items import LaneItem
-from studio.timeline.lanes import (
+from studio.timeline.lane_edits import (
     drop_command,
     drop_music_command,
     key_drag_command,
