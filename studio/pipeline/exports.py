@@ -50,9 +50,10 @@ class ExportRequest:
     bml: Path | None = None
     bml_target: str = BML_TARGETS[0]
     dat: Path | None = None
+    rhubarb: Path | None = None
     html: Path | None = None
     character: str | None = None
-    """Whose speech the .dat switch file holds (None: the first character)."""
+    """Whose speech the .dat switch file and the Rhubarb file hold (None: the first speaker)."""
     fps: float = 30.0
 
     def path(self, name: str) -> Path | None:
@@ -144,6 +145,14 @@ def _dat(sources: ExportSources, out: Path) -> bytes:
     return moho_switch_bytes(s.result.project, s.speech, s.schedule, s.request.character)
 
 
+def _rhubarb(sources: ExportSources, out: Path) -> bytes:
+    from studio.formats.lipsync.place import rhubarb_export
+
+    s = sources
+    as_json = out.suffix.lower() == ".json"
+    return rhubarb_export(s.result.project, s.speech, s.schedule, s.request.character, as_json)
+
+
 def _html(sources: ExportSources, out: Path) -> bytes:
     from studio.formats.write.html import web_page
 
@@ -178,6 +187,13 @@ EXPORTERS: tuple[Exporter, ...] = (
     Exporter("bml", ".bml", "BML", "The behaviours as BML 1.0, for another realiser", _bml),
     Exporter(
         "dat", ".dat", "MOHO lip-sync", "One speaker's mouth shapes per frame (Papagayo)", _dat
+    ),
+    Exporter(
+        "rhubarb",
+        ".tsv",
+        "Rhubarb lip-sync",
+        "One speaker's mouth shapes as Rhubarb's TSV (JSON when the name ends in .json)",
+        _rhubarb,
     ),
     Exporter(
         "html", ".html", "Web page", "A page that plays the scene in a browser, offline", _html
