@@ -8,6 +8,7 @@ rate, so recorded and synthesised lines play and export alike); the aligner hear
 
 from __future__ import annotations
 
+import functools
 import wave
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from studio.core.errors import UsageError
+from studio.model.project import Project
 
 STUDIO_RATE_HZ = 22050
 ALIGN_RATE_HZ = 16000
@@ -97,3 +99,28 @@ def to_int16(samples: Samples) -> npt.NDArray[np.int16]:
 
 def from_int16(samples: npt.NDArray[np.int16]) -> Samples:
     return (samples.astype(np.float32) / 32768.0).astype(np.float32)
+
+
+@functools.lru_cache(maxsize=64)
+def _take_samples(path: Path, mtime_ns: int) -> tuple[npt.NDArray[np.int16], int]:
+    samples, rate = read_audio(path)
+    return to_int16(samples), rate
+
+
+def recorded_audio(
+    project: Project, project_path: Path | None, clip_id: str
+) -> tuple[npt.NDArray[np.int16], int] | None:
+    """A speech clip's own audio file (a recorded take) as 16-bit samples and its rate, read
+    once per file version; None if the clip has none or it cannot be read."""
+    try:
+        content = project.clip(clip_id).content
+    except KeyError:
+        return None
+    audio = getattr(content, "audio", None)
+    if not audio or project_path is None:
+        return None
+    path = (project_path.parent / audio).resolve()
+    try:
+        return _take_samples(path, path.stat().st_mtime_ns)
+    except (OSError, UsageError):
+        return None

@@ -11,6 +11,7 @@ from the widget's palette and follow it when the theme changes at run time (`cha
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 import pyqtgraph as pg
@@ -22,6 +23,7 @@ from studio.edit import Command
 from studio.engine.library import MotionLibrary
 from studio.model.project import Project
 from studio.model.schedule import Schedule
+from studio.speech.audio_io import recorded_audio
 from studio.timeline.axes import LaneAxis, TimeAxis
 from studio.timeline.items import LANE_FILL, LaneItem
 from studio.timeline.lane_scroll import LaneScrollBar, StickyHeader, sticky_label
@@ -57,6 +59,8 @@ class EditTarget(Protocol):
     def speech(self) -> ProjectSpeech | None: ...
     @property
     def library(self) -> MotionLibrary: ...
+    @property
+    def path(self) -> Path | None: ...
     def push(self, command: Command) -> bool: ...
     def select(self, clip_ids: Iterable[str]) -> None: ...
 
@@ -271,9 +275,13 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         speech = self.session.speech
         if speech is None:
             return self._waveforms.update({})
-        return self._waveforms.update(
-            {cid: (r.samples, r.sample_rate) for cid, r in speech.results.items()}
-        )
+        audio = {cid: (r.samples, r.sample_rate) for cid, r in speech.results.items()}
+        for cid, (samples, _) in list(audio.items()):
+            if len(samples) == 0:  # a recorded take: its audio is its WAV file
+                take = recorded_audio(self.session.project, self.session.path, cid)
+                if take is not None:
+                    audio[cid] = take
+        return self._waveforms.update(audio)
 
     def _refresh_contents(self, project: Project, schedule: Schedule) -> None:
         self.conflicts = conflict_texts(project, self.session.library, schedule)

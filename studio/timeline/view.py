@@ -32,6 +32,7 @@ from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
 from studio.edit import Command, InsertClip, Macro, RemoveClip
 from studio.model.content import SpeechContent
+from studio.model.kinds import TrackKind
 from studio.model.project import Clip
 from studio.timeline.canvas import EditTarget, TimelineCanvas
 from studio.timeline.items import LaneItem
@@ -46,6 +47,8 @@ from studio.timeline.lane_edits import (
 
 __all__ = ["ANIMATION_MIME", "MUSIC_MIME", "EditTarget", "TimelineView"]
 
+AUDIO_SUFFIXES = (".wav", ".flac", ".ogg")
+"""Recorded lines a speech lane takes (studio voice aligns them)."""
 ANIMATION_MIME = "application/x-studio-animation"
 MUSIC_MIME = "application/x-studio-music"
 MOTION_SUFFIXES = (".bvh", ".wrl", ".x3d", ".gz")
@@ -76,6 +79,7 @@ class TimelineView(TimelineCanvas):
 
     message = Signal(str)  # for the status bar
     filesDropped = Signal(object)  # list[Path]
+    voiceDropped = Signal(str, object, float)  # character id, recorded take (Path), time (s)
     lipsyncRequested = Signal(object)  # list of speech clip ids (a clip's context menu)
 
     def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
@@ -366,7 +370,18 @@ class TimelineView(TimelineCanvas):
     def _accepts(mime: QMimeData) -> bool:
         if mime.hasFormat(ANIMATION_MIME) or mime.hasFormat(MUSIC_MIME):
             return True
-        return any(u.toLocalFile().lower().endswith(MOTION_SUFFIXES) for u in mime.urls())
+        suffixes = (*MOTION_SUFFIXES, *AUDIO_SUFFIXES)
+        return any(u.toLocalFile().lower().endswith(suffixes) for u in mime.urls())
+
+    def drop_voice(self, take: Path, lane: int, time_s: float) -> bool:
+        """A recorded line dropped on a speech lane: asks for it to be aligned there (the
+        window runs it in the background); refused, with the reason, on any other lane."""
+        target = self.lanes[lane] if 0 <= lane < len(self.lanes) else None
+        if target is None or target.kind is not TrackKind.SPEECH or target.character_id is None:
+            self.message.emit(f"Drop {take.name} on a character's speech lane")
+            return False
+        self.voiceDropped.emit(target.character_id, take, max(0.0, time_s))
+        return True
 
     def dragEnterEvent(self, ev: QDragEnterEvent) -> None:
         if self._accepts(ev.mimeData()):
@@ -390,13 +405,13 @@ class TimelineView(TimelineCanvas):
             name = bytes(mime.data(MUSIC_MIME).data()).decode("utf-8")
             ok = self.drop_music(name, lane, t) is not None
         else:
-            paths = [
-                Path(u.toLocalFile())
-                for u in mime.urls()
-                if u.toLocalFile().lower().endswith(MOTION_SUFFIXES)
-            ]
-            self.filesDropped.emit(paths)
-            ok = bool(paths)
+            files = [Path(u.toLocalFile()) for u in mime.urls()]
+            takes = [p for p in files if p.name.lower().endswith(AUDIO_SUFFIXES)]
+            paths = [p for p in files if p.name.lower().endswith(MOTION_SUFFIXES)]
+            ok = all([self.drop_voice(take, lane, t) for take in takes[:1]])
+            if paths:
+                self.filesDropped.emit(paths)
+            ok = ok and bool(takes or paths)
         if ok:
             ev.acceptProposedAction()
         else:

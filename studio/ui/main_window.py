@@ -231,6 +231,10 @@ class MainWindow(WindowDialogs, QMainWindow):
         jobs.started.connect(self._on_spoken_job)
         jobs.failed.connect(self.say)
         jobs.lipsynced.connect(lambda r: self.say(f"Lip-synced {plural(r.lines, 'line')}"))
+        jobs.voiced.connect(lambda r: self.say(f"Aligned {r.wav.name}: “{r.text[:40]}”"))
+        self.timeline.voiceDropped.connect(
+            lambda who, take, at: None if self.files.busy() else jobs.voice(who, take, at)
+        )
         self.composer.composed.connect(self._on_composed)
         self.timeline.lipsyncRequested.connect(lambda ids: self.lipsync(ids))
         if s.speech_timer.job is not None and s.speech_timer.busy:  # began as docks were built

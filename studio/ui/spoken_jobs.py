@@ -1,4 +1,4 @@
-"""Composing and lip-syncing off the GUI thread: each job plans, on a snapshot of the project,
+"""Composing, lip-syncing and aligning recorded takes off the GUI thread: each job plans, on a snapshot of the project,
 the edit studio.speech.compose_speech makes (the one `studio compose` and `studio speak` make)
 and the session pushes it as one undo step when it is done, unless the project changed
 meanwhile (then nothing is pushed, and the user is told to try again)."""
@@ -7,11 +7,13 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable, Collection
+from pathlib import Path
 from typing import Any
 
 from PySide6.QtCore import QObject, Signal
 
 from studio.speech.compose_speech import ComposeFn, compose_spoken, lipsync_edit
+from studio.speech.voice import voice_commands
 from studio.ui.jobs import BackgroundJob
 from studio.ui.session import Session
 
@@ -22,6 +24,7 @@ class SpokenJobs(QObject):
     started = Signal(object)  # the BackgroundJob
     composed = Signal(object)  # SpokenComposition, after it was pushed (or refused)
     lipsynced = Signal(object)  # SpokenEdit, likewise
+    voiced = Signal(object)  # VoiceLine (a recorded take aligned), likewise
     failed = Signal(str)  # why nothing was pushed
 
     def __init__(self, session: Session, parent: QObject | None = None) -> None:
@@ -54,6 +57,26 @@ class SpokenJobs(QObject):
             f"Lip-syncing {what}",
             lambda snapshot: lipsync_edit(snapshot, library, path, clip_ids),
             self._lipsynced,
+        )
+
+    def voice(self, character_id: str, take: Path, at_s: float) -> BackgroundJob | None:
+        """Start aligning a recorded take and putting it on the character's speech lane at
+        `at_s` (what `studio voice` does); its WAV goes into the saved project's assets. A
+        transcript beside the take (TAKE.txt, as Papagayo and Rhubarb keep one) is aligned
+        to; without one the words are recognised."""
+        s = self.session
+        if s.path is None:
+            self.failed.emit(f"Save the project first: {take.name} is copied beside it")
+            return None
+        path = s.path
+        script = take.with_suffix(".txt")
+        text = script.read_text("utf-8").strip() or None if script.is_file() else None
+        return self._start(
+            f"Aligning {take.name}",
+            lambda snapshot: voice_commands(
+                snapshot, path, character_id, take, text=text, at_s=at_s
+            ),
+            self._voiced,
         )
 
     def _start(
@@ -94,6 +117,13 @@ class SpokenJobs(QObject):
         if result.edit.children and not self.session.push(result.edit):
             self.failed.emit(self.session.last_error)
         self.composed.emit(result)
+
+    def _voiced(self, result: Any) -> None:
+        if not self.session.push(result.macro):
+            self.failed.emit(self.session.last_error)
+        for warning in result.warnings:
+            self.session.refused.emit(warning)
+        self.voiced.emit(result)
 
     def _lipsynced(self, result: Any) -> None:
         if not result.lines:
