@@ -3,7 +3,10 @@ background, and a mouth that moves: what `studio voice` does, from the window.""
 
 from __future__ import annotations
 
+import os
 import shutil
+import subprocess
+import sys
 import wave
 from pathlib import Path
 
@@ -126,3 +129,29 @@ def test_a_wav_dropped_elsewhere_is_refused_with_the_reason(
     with qtbot.waitSignal(view.message) as said:
         assert not view.drop_voice(take, _lane(view, "mary/right_arm"), 1.0)
     assert "speech lane" in said.args[0]
+
+
+def test_the_drop_in_the_real_window_under_xvfb(tmp_path: Path) -> None:
+    """The user guide's picture is made by dropping a take in the real window on a (virtual)
+    X screen, with the GL preview: it must keep working."""
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run is not installed (Debian: xvfb xauth)")
+    out = tmp_path / "voice.png"
+    root = Path(__file__).resolve().parents[2]
+    run = subprocess.run(
+        [
+            "xvfb-run",
+            "-a",
+            "-s",
+            "-screen 0 1600x1000x24",
+            sys.executable,
+            str(root / "tools" / "voice_screenshot.py"),
+            str(out),
+        ],  # fmt: skip
+        capture_output=True,
+        text=True,
+        timeout=240,
+        env={**os.environ, "QT_QPA_PLATFORM": "xcb"},
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert out.is_file() and out.stat().st_size > 50_000  # a whole window, not a blank grab
