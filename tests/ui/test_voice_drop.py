@@ -138,16 +138,9 @@ def test_the_drop_in_the_real_window_under_xvfb(tmp_path: Path) -> None:
         pytest.skip("xvfb-run is not installed (Debian: xvfb xauth)")
     out = tmp_path / "voice.png"
     root = Path(__file__).resolve().parents[2]
+    shot = [sys.executable, str(root / "tools" / "voice_screenshot.py"), str(out)]
     run = subprocess.run(
-        [
-            "xvfb-run",
-            "-a",
-            "-s",
-            "-screen 0 1600x1000x24",
-            sys.executable,
-            str(root / "tools" / "voice_screenshot.py"),
-            str(out),
-        ],  # fmt: skip
+        ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", *shot],
         capture_output=True,
         text=True,
         timeout=240,
