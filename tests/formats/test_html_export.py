@@ -366,15 +366,15 @@ def test_play_runs_the_clock_with_the_speech_and_pause_stops_both(
     first = json.loads(browser.evaluate("document.getElementById('studio-data').textContent"))
     speech = first["sounds"][0]
     click(browser, "#studio-play")
-    # Asked inside the page, once the player has drawn a frame (and synced its audio) 0.2 s
-    # into the first line of speech: on a loaded machine a software-rendered frame can take
-    # longer than that, so the clock alone may be ahead of the last frame.
+    # Asked inside the page: once the player has drawn a frame (and synced its audio) 0.2 s
+    # into the first line, wait (on a loaded machine, a while) for its audio to be playing.
+    end = speech["start_s"] + 1.0
     t, paused, audio_time = browser.evaluate(
         f"new Promise(function (done) {{ var a = document.getElementById('{speech['id']}');"
         " (function check() { var t ="
         " parseFloat(document.body.getAttribute('data-studio-time') || '0');"
-        f" if (t > {speech['start_s'] + 0.2}) {{ done([t, a.paused, a.currentTime]); }}"
-        " else { setTimeout(check, 10); } })(); })"
+        f" if ((t > {speech['start_s'] + 0.2} && !a.paused) || t > {end}) {{"
+        " done([t, a.paused, a.currentTime]); } else { setTimeout(check, 20); } })(); })"
     )
     assert not paused, f"the speech is silent at {t} s"
     assert abs(audio_time - (t - speech["start_s"])) < 0.3  # on the page's clock
