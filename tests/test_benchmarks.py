@@ -10,20 +10,7 @@ import sys
 
 import pytest
 
-MODULES = [
-    "engine",
-    "speech",
-    "director",
-    "composer",
-    "story",
-    "exports",
-    "preview",
-    "render",
-    "timeline",
-    "voice",
-    "viewer",
-    "fuzz",
-]
+from benchmarks.__main__ import MODULES  # the one list `python -m benchmarks` runs
 
 
 @pytest.mark.parametrize("name", MODULES)
