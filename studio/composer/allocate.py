@@ -16,25 +16,31 @@ from collections.abc import Callable
 import numpy as np
 
 from studio.composer.approach import CONVERSATION_M, MEET_M, Approacher
+from studio.composer.on_a_top import put_within_reach
 from studio.composer.plan import Block, Chain, Item
 from studio.composer.put_on import WALK, Floor, PutOn, stage_put_on
 from studio.composer.semantics import Event, Interpreter, PropRef
 from studio.composer.staging import TURN, Stager
-from studio.composer.world import POSTURE_OF, RISES, STANDING, Figure, World, norm_deg
+from studio.composer.world import (
+    POSTURE_OF,
+    RISES,
+    STANDING,
+    Figure,
+    World,
+    base_radius,
+    entry_or_none,
+    facing_heading,
+    norm_deg,
+)
 from studio.engine.handover import Handover, plan_handover
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
 from studio.engine.prop_motion import SET_DOWN
 from studio.engine.props import (
-    PropEntry,
-    UnknownPropError,
     UnknownPurposeError,
     catalogue,
-    heading_deg_of,
-    rest_transform,
 )
-from studio.engine.reach import figure_frame, take_placement
 from studio.engine.registration import channel_for, registration_row
 from studio.engine.sites import FAR_DISTANCE_M, NEAR_DISTANCE_M
 from studio.model.content import AnimationContent, SpeechContent
@@ -51,8 +57,7 @@ TAKE = "take"
 HAND_ANIMATIONS = frozenset(
     {"pick_up", TAKE, "put_down", "put_on", "give", "throw", "drink", "push", "pull"}
 )
-TOP_TOLERANCE_M = 0.05
-"""How far a table's top may be from the height `take` reaches for a cup to be put there."""
+
 RELEASES = frozenset({"put_down", "put_on", "give", "throw"})
 _VOICE_ELEMENTS = (("volume", "level"), ("pitch", "base"), ("rate", "speed"))
 
@@ -119,7 +124,7 @@ class Allocator:
         ground = self._ground(ident) + forward * distance_m
         x, _, z = (round(float(v), 6) for v in ground)
         toward = -forward if distance_m > 0 else forward
-        heading = _facing(ref.kind, toward)
+        heading = facing_heading(ref.kind, toward)
         prop = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, 0.0, z), heading)
         self.world.props[ref.id] = prop
         self.world.new_props.append(ref.id)
@@ -250,37 +255,13 @@ class Allocator:
         return []
 
     def _on_a_top(self, e: Event, agent: str) -> bool:
-        """Put a prop the story picks up for the first time on the table the character stands
-        at, where `take`'s hand closes (its handle there, turned to the hand); False if the
-        character stands at no top that place is over (it is then picked up from the floor)."""
-        ref = e.prop
-        if ref is None or ref.id in self.world.props or TAKE not in self.library:
+        """A prop picked up for the first time, put on the table the character stands at,
+        within `take`'s reach (studio.composer.on_a_top)."""
+        if e.prop is None or TAKE not in self.library:
             return False
-        entry = _entry_or_none(ref.kind)
-        if entry is None or ref.prop_class is not PropClass.SMALL:
-            return False
-        fig = self.world.figures[agent]
-        skeleton = Skeleton.standard(self.character(agent).loa, self.character(agent).scale)
-        ground = np.array([fig.ground[0], 0.0, fig.ground[1]])
-        placed = figure_frame(skeleton, ground, fig.heading_deg).compose(
-            take_placement(self.library, skeleton, entry)
-        )
-        base = np.asarray(placed.translation, np.float64)
-        for prop in self.world.props.values():
-            top_entry = _entry_or_none(prop.kind)
-            top = top_entry.top_surface() if top_entry is not None else None
-            if top is None or prop.prop_class is not PropClass.BIG:
-                continue
-            local = rest_transform(prop).inverse().apply(base)
-            if abs(local[1] - top.height_m) < TOP_TOLERANCE_M and top.covers(local, -0.02):
-                x, y, z = (round(float(v), 6) for v in base)
-                heading = norm_deg(heading_deg_of(placed.rotation))
-                cup = Prop(ref.id, ref.kind, ref.prop_class, ref.name, (x, y, z), heading)
-                self.world.props[ref.id] = cup
-                self.world.new_props.append(ref.id)
-                self.notes.append(f"{ref.id} stands on {prop.id}, within {agent}'s reach")
-                return True
-        return False
+        character = self.character(agent)
+        skeleton = Skeleton.standard(character.loa, character.scale)
+        return put_within_reach(self.world, self.library, skeleton, e.prop, agent, self.notes)
 
     def _turn(self, chain: Chain, e: Event, agent: str) -> None:
         """ "Turned to her": the turn is the facing itself; "turned around": half a turn."""
@@ -420,7 +401,7 @@ class Allocator:
         placed = self.world.props.get(surface.id)
         held_prop = self.world.props.get(held)
         floor = [
-            Floor(np.array(p.position), _radius(p.kind))
+            Floor(np.array(p.position), base_radius(p.kind))
             for p in self.world.props.values()
             if p.id != surface.id and p.position[1] < 1e-6
         ]
@@ -429,7 +410,7 @@ class Allocator:
             heading_deg=self.world.figures[agent].heading_deg,
             surface=catalogue().resolve(surface.kind).entry,
             surface_at=None if placed is None else np.array(placed.position),
-            held=None if held_prop is None else _entry_or_none(held_prop.kind),
+            held=None if held_prop is None else entry_or_none(held_prop.kind),
             floor=floor,
             library=self.library,
             skeleton=Skeleton.standard(character.loa, character.scale),
@@ -437,7 +418,7 @@ class Allocator:
         if placed is None and staged.surface_at is not None:
             x, _, z = (round(float(v), 6) for v in staged.surface_at)
             toward = np.array(self._ground(agent), np.float64) - np.array([x, 0.0, z])
-            heading = _facing(surface.kind, toward)  # its user side towards the character
+            heading = facing_heading(surface.kind, toward)  # its user side towards the character
             prop = Prop(
                 surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z), heading
             )
@@ -542,18 +523,6 @@ class Allocator:
         return Item(narrator, track, SpeechContent(markup), length, words=text)
 
 
-def _entry_or_none(kind: str) -> PropEntry | None:
-    try:
-        return catalogue().resolve(kind).entry
-    except UnknownPropError:
-        return None
-
-
-def _radius(kind: str) -> float:
-    entry = _entry_or_none(kind)
-    return 0.15 if entry is None else entry.base_radius_m
-
-
 def voiced_markup(text: str, voice: dict[str, str]) -> Markup:
     """The line as SABLE markup, wrapped in the volume / pitch / rate its verb gives."""
     nodes: tuple[MarkupNode, ...] = Markup.plain(text).children
@@ -561,15 +530,3 @@ def voiced_markup(text: str, voice: dict[str, str]) -> Markup:
         if tag in voice:
             nodes = (MarkupElement(tag, ((attr, voice[tag]),), nodes),)
     return Markup(nodes)
-
-
-def _facing(kind: str, toward: np.ndarray) -> float:
-    """The heading (degrees) that turns a prop of `kind`'s user side (x_front; a desk's x_back)
-    to point along `toward` (on the floor)."""
-    toward = toward + 0.0  # no -0.0: atan2 would give -180° for 180°
-    if float(np.hypot(toward[0], toward[2])) < 1e-9:
-        return 0.0
-    entry = _entry_or_none(kind)
-    side = (0.0, 0.0, 1.0) if entry is None else entry.site(entry.user_side)
-    yaw_rad = math.atan2(toward[0], toward[2]) - math.atan2(side[0], side[2])
-    return round(math.remainder(math.degrees(yaw_rad), 360.0), 3) + 0.0  # + 0.0: no -0.0

@@ -171,3 +171,21 @@ def is_set(kind: str) -> bool:
     """Whether props of `kind` are places the scene is in (a kitchen, a garden), not things."""
     entry = entry_or_none(kind)
     return entry is not None and entry.is_set and "x_door" in entry.space_sites
+
+
+def base_radius(kind: str) -> float:
+    """The radius (m) of a prop's base, for keeping a surface clear of it."""
+    entry = entry_or_none(kind)
+    return 0.15 if entry is None else entry.base_radius_m
+
+
+def facing_heading(kind: str, toward: np.ndarray) -> float:
+    """The heading (degrees) that turns a prop of `kind`'s user side (x_front; a desk's x_back)
+    to point along `toward` (on the floor)."""
+    toward = toward + 0.0  # no -0.0: atan2 would give -180° for 180°
+    if float(np.hypot(toward[0], toward[2])) < 1e-9:
+        return 0.0
+    entry = entry_or_none(kind)
+    side = (0.0, 0.0, 1.0) if entry is None else entry.site(entry.user_side)
+    yaw_rad = math.atan2(toward[0], toward[2]) - math.atan2(side[0], side[2])
+    return round(math.remainder(math.degrees(yaw_rad), 360.0), 3) + 0.0  # + 0.0: no -0.0
