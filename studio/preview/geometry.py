@@ -38,6 +38,12 @@ class MeshKind(IntEnum):
     """Fingers: a coarser capsule (they span a few pixels even in a close-up)."""
     FLOOR = 4
     """A grid of quads, fine enough to light per vertex."""
+    CAPSULE_MEDIUM = 5
+    """Level-of-detail stand-ins (studio.preview.lod) for segments that cover few pixels:
+    fewer sides and rings, widened to the round limb's mean width (CAPSULE_DETAIL)."""
+    CAPSULE_LOW = 6
+    CAPSULE_COARSE = 7
+    CAPSULE_MINIMAL = 8
 
 
 SHIRTS = looks.SHIRTS
@@ -55,8 +61,13 @@ FLOOR_DEPTH_OFFSET = (1.0, 4.0)
 """glPolygonOffset (factor, units) of the checkered floor: behind anything coplanar with it."""
 
 
-def capsule_mesh(around: int = 12, rings: int = 3) -> Mesh:
-    """Unit capsule: (x, y, z, nx, ny, nz, cap) vertex rows and triangle indices."""
+def capsule_mesh(around: int = 12, rings: int = 3, widened: bool = False) -> Mesh:
+    """Unit capsule: (x, y, z, nx, ny, nz, cap) vertex rows and triangle indices, wound
+    counter-clockwise seen from outside (so back faces can be culled). The zero-area triangles
+    at the poles are left out: they draw nothing, but a software rasteriser still sets each up.
+    `widened` scales the positions (not the normals) by `widening(around)`, so that a limb's
+    outline is on average as wide as the round limb's rather than always a little narrower."""
+    scale = widening(around) if widened else 1.0
     lats = [(-90.0 + 90.0 * i / rings, 0.0) for i in range(rings + 1)]
     lats += [(90.0 * i / rings, 1.0) for i in range(rings + 1)]
     verts = []
@@ -65,18 +76,19 @@ def capsule_mesh(around: int = 12, rings: int = 3) -> Mesh:
         for k in range(around + 1):
             theta = 2.0 * math.pi * k / around
             n = (math.cos(phi) * math.sin(theta), math.sin(phi), math.cos(phi) * math.cos(theta))
-            verts.append((*n, *n, cap))
-    width, indices = around + 1, []
+            verts.append((*(np.array(n) * scale), *n, cap))
+    width, indices, top = around + 1, [], len(lats) - 2
     for r in range(len(lats) - 1):
         for k in range(around):
             a, b = r * width + k, r * width + k + 1
             c, d = b + width, a + width
-            indices += [a, b, c, a, c, d]
+            indices += ([] if r == 0 else [a, b, c]) + ([] if r == top else [a, c, d])
     return np.array(verts, np.float32), np.array(indices, np.int32)
 
 
 def box_mesh() -> Mesh:
-    """Unit cube (-0.5..0.5): (x, y, z, nx, ny, nz, cap=0) rows and triangle indices."""
+    """Unit cube (-0.5..0.5): (x, y, z, nx, ny, nz, cap=0) rows and triangle indices, wound
+    counter-clockwise seen from outside."""
     rows = []
     for axis in range(3):
         for sign in (-1.0, 1.0):
@@ -86,7 +98,8 @@ def box_mesh() -> Mesh:
             corners = [
                 0.5 * n + 0.5 * (su * u + sv * v) for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
             ]
-            for i in (0, 1, 2, 0, 2, 3):
+            outward = float(np.dot(np.cross(u, v), n)) > 0.0
+            for i in (0, 1, 2, 0, 2, 3) if outward else (0, 2, 1, 0, 3, 2):
                 rows.append((*corners[i], *n, 0.0))
     return _indexed(rows)
 
@@ -105,6 +118,33 @@ def cylinder_mesh(around: int = 20) -> Mesh:
             for x, z in ((0.0, 0.0), p0, p1):
                 rows.append((x, y, z, 0.0, ny, 0.0, 0.0))
     return _indexed(rows)
+
+
+def widening(sides: int) -> float:
+    """How much wider than a circle a regular polygon inscribed in it must be drawn to be as
+    wide on average over the directions it is seen from (its perimeter over π: 2r)."""
+    return math.pi / (sides * math.sin(math.pi / sides))
+
+
+CAPSULE_DETAIL = {
+    MeshKind.CAPSULE: (12, 3, False),
+    MeshKind.SMALL_CAPSULE: (6, 2, False),
+    MeshKind.CAPSULE_MEDIUM: (8, 2, True),
+    MeshKind.CAPSULE_LOW: (6, 2, True),
+    MeshKind.CAPSULE_COARSE: (4, 1, True),
+    MeshKind.CAPSULE_MINIMAL: (3, 1, True),
+}
+"""Sides around, rings per half and widening of each capsule mesh."""
+
+
+def unit_meshes() -> dict[MeshKind, Mesh]:
+    """Every mesh kind's unit mesh, as uploaded once by the renderer."""
+    return {
+        **{kind: capsule_mesh(*detail) for kind, detail in CAPSULE_DETAIL.items()},
+        MeshKind.BOX: box_mesh(),
+        MeshKind.CYLINDER: cylinder_mesh(),
+        MeshKind.FLOOR: floor_mesh(),
+    }
 
 
 @dataclass(frozen=True)

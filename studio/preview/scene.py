@@ -9,7 +9,7 @@ and back lights placed around what the camera looks at.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,6 +83,31 @@ def face_parameters(
 ) -> dict[str, float]:
     """The face model's atomic parameter values for viseme and expression weights."""
     return face_model().parameters(viseme, expression, viseme_set)
+
+
+class _FaceOnDemand(Mapping[str, float]):
+    """A character's face parameters at a time, evaluated when first read: the renderer
+    leaves the faces of figures beyond the face's LOD distance still and never reads them, so
+    a crowd's far faces cost nothing to build."""
+
+    def __init__(self, ev: Evaluator, character_id: str, t: float, viseme_set: VisemeSet) -> None:
+        self._ev, self._id, self._t, self._set = ev, character_id, t, viseme_set
+        self._found: dict[str, float] | None = None
+
+    def _values(self) -> dict[str, float]:
+        if self._found is None:
+            face = self._ev.face(self._id, self._t)
+            self._found = face_parameters(face["viseme"], face["expression"], self._set)
+        return self._found
+
+    def __getitem__(self, name: str) -> float:
+        return self._values()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values())
+
+    def __len__(self) -> int:
+        return len(self._values())
 
 
 def with_face(
@@ -185,7 +210,8 @@ class SceneBuilder:
 
     def characters(self, t: float) -> tuple[CharacterFrame, ...]:
         """Every character posed at `t`: one batched evaluation of the whole cast
-        (studio.engine.cast), then forward kinematics for all figures of one build at once."""
+        (studio.engine.cast), then forward kinematics for all figures of one build at once;
+        each face is evaluated when it is first read."""
         poses = self.ev.poses(t)
         ids = list(poses)
         posed: dict[str, tuple[Float, Float]] = {}
@@ -199,8 +225,7 @@ class SceneBuilder:
         viseme_set = self.project.settings.viseme_set
         frames = []
         for index, cid in enumerate(ids):
-            face = self.ev.face(cid, t)
-            params = face_parameters(face["viseme"], face["expression"], viseme_set)
+            params = _FaceOnDemand(self.ev, cid, t, viseme_set)
             rot, pos = posed[cid]
             frames.append(CharacterFrame(cid, poses[cid].skeleton, rot, pos, params, index))
         return tuple(frames)

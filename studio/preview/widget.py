@@ -95,22 +95,10 @@ class WidgetRenderer(Renderer):
     ) -> None:
         """Draw the scene through `camera` into `fbo` (width × height pixels)."""
         self.width, self.height = max(width, 1), max(height, 1)
-        rows = self.instances(scene)
-        for kind, data in rows.items():
-            if len(data) > self._capacity[kind]:
-                self._grow(kind, len(data))
-            if len(data):
-                self._instances[kind].write(data.tobytes())
-        ctx = self.ctx
         fbo.use()
-        ctx.viewport = (0, 0, self.width, self.height)
-        ctx.enable(ctx.DEPTH_TEST)
+        self.ctx.viewport = (0, 0, self.width, self.height)
         fbo.clear(*BACKGROUND, 1.0, depth=1.0)
-        self._set_view(camera, scene)
-        for kind, data in rows.items():
-            if len(data):
-                self._vaos[kind].render(instances=len(data))
-        self._draw_faces(scene, camera)
+        self.draw_scene(scene, camera)  # the renderer's draw: LOD, culling, the floor's offset
 
 
 class GLPreview(QOpenGLWidget):
