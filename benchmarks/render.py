@@ -1,21 +1,33 @@
 """Benchmark of renders that scale out (issue 19): frames per second of a 60 s scene drawn off
-screen at a modest size, in this one process (the baseline), on a Dask local cluster of one
-worker and of two, same run; and whether all three gave the same frames.
+screen at a modest size, in this one process (the baseline: llvmpipe with all its threads), on
+a Dask local cluster of one worker and of two (what `studio render --workers N` starts), and on
+a cluster of two workers started apart with Dask's own `dask scheduler` / `dask worker`
+commands (what `--scheduler` uses); same run, and whether every run gave the same frames.
 
     .venv/bin/python -m benchmarks.render
 
 The frames travel as raw RGB (what ffmpeg is fed) into a sink that only hashes them, so the
-figures are drawing and joining, not encoding. The cluster's start (worker processes, their GL
-contexts) is timed apart from the render, which includes each worker loading the project.
+figures are drawing and joining, not encoding. A cluster's start (worker processes, their
+imports, GL contexts and shaders: `warm_workers`) is timed apart from the render, which
+includes each worker loading the project. Each run is done three times, alternating, and the
+fastest is kept; each reports the CPU it used (`cores_used`: CPU seconds per second, the workers'
+added up) and what the rest of the machine used meanwhile (`other_load_cores`, from
+/proc/stat), since the machine may be shared.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
+import subprocess
+import sys
 import tempfile
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 from studio.core.time import TimeExpr
 from studio.formats import eml
@@ -28,6 +40,8 @@ from studio.preview.scene import SceneBuilder
 from studio.preview.video import frame_image
 
 WIDTH, HEIGHT, FPS, SCENE_S = 320, 180, 10.0, 60.0
+REPEATS = 3
+ROOT = Path(__file__).resolve().parents[1]
 
 
 class HashSink:
@@ -64,47 +78,173 @@ def _scene(folder: Path) -> Path:
     return path
 
 
-def _one_process(job: RenderJob) -> tuple[float, str]:
+def _busy_s() -> float:
+    """CPU seconds the whole machine has spent busy since boot (all cores)."""
+    fields = [int(v) for v in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
+    idle = fields[3] + (fields[4] if len(fields) > 4 else 0)
+    return (sum(fields[:8]) - idle) / os.sysconf("SC_CLK_TCK")
+
+
+def _measured(run: Callable[[], str], cpu_s: Callable[[], float]) -> dict[str, Any]:
+    """Times `run` (which returns the frames' digest): fps, the CPU it used, the others' load."""
+    busy, cpu, start = _busy_s(), cpu_s(), time.perf_counter()
+    digest = run()
+    wall = time.perf_counter() - start
+    ours = cpu_s() - cpu
+    return {
+        "wall_s": wall,
+        "digest": digest,
+        "cores_used": round(ours / wall, 2),
+        "other_load_cores": round(max(0.0, (_busy_s() - busy - ours) / wall), 2),
+    }
+
+
+def _one_process(job: RenderJob) -> dict[str, Any]:
     result, _, schedule = load_spoken(job.project)
-    start = time.perf_counter()
+
+    def run() -> str:
+        builder = SceneBuilder(evaluator_for(result, schedule), WIDTH / HEIGHT)
+        renderer = offscreen_renderer(WIDTH, HEIGHT)
+        sink = HashSink()
+        for i in range(job.frames):
+            sink.add(frame_image(renderer, builder, i / FPS, "director").tobytes())
+        renderer.release()
+        return sink.close()
+
+    return _measured(run, time.process_time)
+
+
+def _draw_part(job: RenderJob, first: int, count: int) -> tuple[str, float]:
+    """In a child process: frames `first` .. of the job drawn on one thread (as a worker
+    draws), hashed here; the digest and the CPU seconds it took."""
+    os.environ.setdefault("LP_NUM_THREADS", "0")
+    start = time.process_time()
+    result, _, schedule = load_spoken(job.project)
     builder = SceneBuilder(evaluator_for(result, schedule), WIDTH / HEIGHT)
     renderer = offscreen_renderer(WIDTH, HEIGHT)
     sink = HashSink()
-    for i in range(job.frames):
+    for i in range(first, first + count):
         sink.add(frame_image(renderer, builder, i / FPS, "director").tobytes())
-    elapsed = time.perf_counter() - start
-    renderer.release()
-    return elapsed, sink.close()
+    return sink.close(), time.process_time() - start
 
 
-def _cluster(job: RenderJob, workers: int) -> tuple[float, float, str]:
+def _ready(_: int) -> int:
+    """In a child process: there, with this module (and the studio) imported."""
+    time.sleep(0.5)  # long enough that the pool starts its second process for the other
+    return os.getpid()
+
+
+def _two_plain_processes(job: RenderJob) -> dict[str, Any]:
+    """The ceiling: two processes started beforehand, no Dask, each drawing half the frames
+    and keeping them (nothing sent back)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    half = job.frames // 2
+    with ProcessPoolExecutor(2, mp_context=get_context("spawn")) as pool:
+        list(pool.map(_ready, range(2)))  # both started, the studio imported, before the clock
+        cpu: list[float] = []
+
+        def run() -> str:
+            parts = [pool.submit(_draw_part, job, 0, half),
+                     pool.submit(_draw_part, job, half, job.frames - half)]  # fmt: skip
+            done = [p.result() for p in parts]
+            cpu.extend(c for _, c in done)
+            return "+".join(d for d, _ in done)
+
+        out = _measured(run, lambda: sum(cpu) + time.process_time())
+    out["digest"] = None  # halves hashed apart: not comparable with the joined runs
+    return out
+
+
+def _on(client: Any, job: RenderJob, start_s: float) -> dict[str, Any]:
+    def workers_cpu_s() -> float:
+        return float(sum(client.run(time.process_time).values())) + time.process_time()
+
+    def run() -> str:
+        (digest,) = render_videos(client, [(job, HashSink())])
+        return str(digest)
+
+    return {**_measured(run, workers_cpu_s), "start_s": round(start_s, 2)}
+
+
+def _local_cluster(job: RenderJob, workers: int) -> dict[str, Any]:
     start = time.perf_counter()
     with cluster_client(workers=workers) as client:
-        client.wait_for_workers(workers)
-        ready = time.perf_counter()
-        sink = HashSink()
-        (digest,) = render_videos(client, [(job, sink)])
-        done = time.perf_counter()
-    return ready - start, done - ready, digest
+        return _on(client, job, time.perf_counter() - start)
+
+
+@contextmanager
+def _dask_cli_cluster(workers: int, folder: Path) -> Iterator[str]:
+    """`dask scheduler` and `dask worker --nworkers N --nthreads 1` as their own processes;
+    yields the scheduler's address once every worker has joined."""
+    import distributed
+
+    file = folder / "scheduler.json"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False"}  # fmt: skip
+    dask = [sys.executable, "-m", "dask"]
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env}
+    scheduler = subprocess.Popen([*dask, "scheduler", "--scheduler-file", str(file), "--port", "0", "--no-dashboard"], **quiet)  # fmt: skip
+    worker = subprocess.Popen([*dask, "worker", "--scheduler-file", str(file), "--nworkers", str(workers), "--nthreads", "1", "--no-dashboard"], **quiet)  # fmt: skip
+    try:
+        for _ in range(600):
+            if file.is_file():
+                break
+            time.sleep(0.05)
+        address = json.loads(file.read_text())["address"]
+        with distributed.Client(address) as probe:
+            probe.wait_for_workers(workers, timeout=120)
+        yield address
+    finally:
+        for process in (worker, scheduler):
+            process.terminate()
+            process.wait(timeout=60)
+
+
+def _dask_cli(job: RenderJob, workers: int, folder: Path) -> dict[str, Any]:
+    with _dask_cli_cluster(workers, folder) as address:
+        start = time.perf_counter()
+        with cluster_client(scheduler=address) as client:
+            return _on(client, job, time.perf_counter() - start)
+
+
+def _best(runs: list[dict[str, Any]], frames: int) -> dict[str, Any]:
+    """The faster run's figures, with every run's frames per second."""
+    best = min(runs, key=lambda r: float(r["wall_s"]))
+    out = {k: v for k, v in best.items() if k not in ("wall_s", "digest")}
+    each = [round(frames / r["wall_s"], 1) for r in runs]
+    return {"fps": round(frames / best["wall_s"], 1), **out, "fps_each_run": each}
 
 
 def main() -> None:
+    runs: dict[str, list[dict[str, Any]]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         job = job_for(_scene(Path(tmp)), WIDTH, HEIGHT, FPS, "director", png=False)
-        base_s, base_digest = _one_process(job)
-        runs = {n: _cluster(job, n) for n in (1, 2)}
-    fps = {n: job.frames / run[1] for n, run in runs.items()}
+        plans: dict[str, Callable[[], dict[str, Any]]] = {
+            "one_process": lambda: _one_process(job),
+            "local_cluster_1_worker": lambda: _local_cluster(job, 1),
+            "local_cluster_2_workers": lambda: _local_cluster(job, 2),
+            "dask_cli_cluster_2_workers": lambda: _dask_cli(job, 2, Path(tmp)),
+            "ceiling_two_plain_processes": lambda: _two_plain_processes(job),
+        }
+        for _ in range(REPEATS):
+            for name, plan in plans.items():
+                runs.setdefault(name, []).append(plan())
+    figures = {name: _best(r, job.frames) for name, r in runs.items()}
+    base = figures["one_process"]["fps"]
+    digests = {r["digest"] for rs in runs.values() for r in rs if r["digest"] is not None}
     report = {
         "scene": f"{job.duration_s:g} s, 2 figures, {WIDTH}x{HEIGHT}, {FPS:g} fps: {job.frames} frames",
-        "baseline_one_process_fps": round(job.frames / base_s, 1),
-        "local_cluster_1_worker_fps": round(fps[1], 1),
-        "local_cluster_2_workers_fps": round(fps[2], 1),
-        "speedup_2_workers_over_one_process": round(fps[2] * base_s / job.frames, 2),
-        "speedup_2_workers_over_1_worker": round(fps[2] / fps[1], 2),
-        "cluster_start_s": {str(n): round(run[0], 2) for n, run in runs.items()},
-        "same_frames_in_all_runs": all(run[2] == base_digest for run in runs.values()),
+        "cpus": os.cpu_count(),
+        "baseline_one_process_fps": base,
+        **figures,
+        "speedup_2_workers_over_one_process": round(figures["local_cluster_2_workers"]["fps"] / base, 2),
+        "speedup_dask_cli_2_workers_over_one_process": round(figures["dask_cli_cluster_2_workers"]["fps"] / base, 2),
+        "ceiling_two_plain_processes_over_one_process": round(figures["ceiling_two_plain_processes"]["fps"] / base, 2),
+        "speedup_2_workers_over_1_worker": round(figures["local_cluster_2_workers"]["fps"] / figures["local_cluster_1_worker"]["fps"], 2),
+        "same_frames_in_all_runs": len(digests) == 1,
         "goals": {"speedup_2_workers": 1.7},
-    }
+    }  # fmt: skip
     print(json.dumps(report, indent=2))
 
 

@@ -1,5 +1,6 @@
 """`studio render-batch A.eml B.eml ... --out DIR`: many projects' videos at once on Dask's
-distributed scheduler, each into DIR/NAME.mp4 (or DIR/NAME_frames/ without ffmpeg)."""
+distributed scheduler, each into DIR/NAME.mp4 with its sound track (or DIR/NAME_frames/ and
+DIR/NAME.wav without ffmpeg)."""
 
 from __future__ import annotations
 

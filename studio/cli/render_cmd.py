@@ -1,6 +1,7 @@
-"""`studio render`: one preview frame off screen as a PNG, or a video of the whole project
-(an MP4 through ffmpeg where it is installed, else a folder of numbered PNG frames), its frames
-spread over worker processes on Dask's distributed scheduler (studio.preview.distributed)."""
+"""`studio render`: one preview frame off screen as a PNG, or a video of the whole project with
+its sound track (an MP4 through ffmpeg where it is installed, else a folder of numbered PNG
+frames and a WAV), its frames spread over worker processes on Dask's distributed scheduler
+(studio.preview.distributed)."""
 
 from __future__ import annotations
 
@@ -8,13 +9,19 @@ import argparse
 import shutil
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from studio.cli.engine_cmds import frame_rate_argument, time_argument
 from studio.core.errors import UsageError
 from studio.preview.png import write_png
-from studio.preview.renderer import Renderer, offscreen_renderer
+from studio.preview.renderer import offscreen_renderer
 from studio.preview.scene import SceneBuilder
-from studio.preview.video import frame_count, frame_image, free_camera, open_sink
+from studio.preview.video import FrameSink, frame_image, free_camera, open_sink, video_length_s
+
+if TYPE_CHECKING:
+    from studio.formats.eml.reader import LoadResult
+    from studio.model.schedule import Schedule
+    from studio.preview.distributed import RenderJob
 
 __all__ = ["add_parser", "add_render_options", "cmd_render", "free_camera", "parse_size"]
 
@@ -60,9 +67,10 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         "render",
         help="render one preview frame (or a video) off screen",
         description="Draws the 3D preview off screen (EGL, no window): one frame at --time as a"
-        " PNG, or with --video the whole project at --fps (an MP4 through ffmpeg, else a folder"
-        " of numbered PNGs beside OUT), its frames drawn by worker processes on Dask's"
-        " distributed scheduler: a local cluster, or the one at --scheduler.",
+        " PNG, or with --video the whole project at --fps with its speech and music (an MP4"
+        " with AAC sound through ffmpeg, else a folder of numbered PNGs and a WAV beside OUT),"
+        " its frames drawn by worker processes on Dask's distributed scheduler: a local"
+        " cluster, or the one at --scheduler.",
     )
     p.add_argument("file", metavar="FILE.eml")
     p.add_argument("--time", type=time_argument, default=None, metavar="T", help="seconds")
@@ -100,25 +108,46 @@ def cmd_render(args: argparse.Namespace) -> int:
         return 0
     workers, scheduler = getattr(args, "workers", None), getattr(args, "scheduler", None)
     if workers == 0 and scheduler is None:
-        result, _, schedule = load_spoken(args.file)
-        builder = SceneBuilder(evaluator_for(result, schedule), width / height)
-        _video(offscreen_renderer(width, height), builder, args, schedule.duration_s)
+        _render_here(Path(args.file), Path(args.video), args, (width, height))
     else:
         render_on_cluster([Path(args.file)], [Path(args.video)], args, (width, height))
     return 0
 
 
+def open_video(
+    file: Path, out: Path, args: argparse.Namespace, size: tuple[int, int], ffmpeg: str | None
+) -> tuple[LoadResult, Schedule, RenderJob, FrameSink]:
+    """One project's video: the project loaded and spoken once, its sound track mixed to the
+    video's length, the sink its frames go into and the job the workers draw them from."""
+    from studio.pipeline.soundtrack import mix_soundtrack
+    from studio.pipeline.spoken import load_spoken
+    from studio.preview.distributed import RenderJob
+
+    fps = float(args.fps)
+    result, speech, schedule = load_spoken(file)
+    length_s = video_length_s(schedule.duration_s, fps)
+    sound = mix_soundtrack(result.project, speech, schedule, file, length_s)
+    for message in sound.warnings:
+        print(f"{file}: warning: {message}", file=sys.stderr)
+    sink = open_sink(ffmpeg, out, size, fps, sound)
+    job = RenderJob(
+        str(file.resolve()), *size, fps, args.camera, sink.wants_png, schedule.duration_s
+    )
+    return result, schedule, job, sink
+
+
 def render_on_cluster(
     files: list[Path], outs: list[Path], args: argparse.Namespace, size: tuple[int, int]
 ) -> None:
-    """Renders each file into its OUT on Dask (a local cluster unless --scheduler)."""
-    from studio.preview.distributed import cluster_client, job_for, render_videos
+    """Renders each file into its OUT on Dask (a local cluster unless --scheduler): the
+    chunks joined in frame order, then the sound track added."""
+    from studio.preview.distributed import cluster_client, render_videos
 
     ffmpeg = shutil.which("ffmpeg")
     jobs = []
     for file, out in zip(files, outs, strict=True):
-        sink = open_sink(ffmpeg, out, *size, float(args.fps))
-        jobs.append((job_for(file, *size, float(args.fps), args.camera, sink.wants_png), sink))
+        _, _, job, sink = open_video(file, out, args, size, ffmpeg)
+        jobs.append((job, sink))
     with cluster_client(getattr(args, "workers", None), getattr(args, "scheduler", None)) as client:
         for report in render_videos(client, jobs):
             print(report, file=sys.stderr if ffmpeg is None else sys.stdout)
@@ -129,15 +158,17 @@ def _check_folder(out: Path) -> None:
         raise UsageError(f"cannot write {out}: the folder {out.parent} does not exist")
 
 
-def _video(
-    renderer: Renderer, builder: SceneBuilder, args: argparse.Namespace, duration_s: float
-) -> None:
-    """The one-process render: every frame drawn here, in order."""
+def _render_here(file: Path, out: Path, args: argparse.Namespace, size: tuple[int, int]) -> None:
+    """The one-process render: every frame drawn here, in order, llvmpipe on all its threads."""
+    from studio.pipeline.spoken import evaluator_for
     from studio.preview.png import encode_png
 
-    fps = float(args.fps)
-    sink = open_sink(shutil.which("ffmpeg"), Path(args.video), renderer.width, renderer.height, fps)
-    for i in range(frame_count(duration_s, fps)):
-        image = frame_image(renderer, builder, i / fps, args.camera)
+    renderer = offscreen_renderer(*size)  # first: no GL context, no files written
+    ffmpeg = shutil.which("ffmpeg")
+    result, schedule, job, sink = open_video(file, out, args, size, ffmpeg)
+    builder = SceneBuilder(evaluator_for(result, schedule), size[0] / size[1])
+    for i in range(job.frames):
+        image = frame_image(renderer, builder, i / job.fps, job.camera)
         sink.add(encode_png(image) if sink.wants_png else image.tobytes())
+    renderer.release()
     print(sink.close(), file=sys.stdout if not sink.wants_png else sys.stderr)

@@ -45,11 +45,13 @@ def one_process(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[byte
     """Each project rendered in this process (--workers 0), as the reference."""
     folder = tmp_path_factory.mktemp("one_process")
     out = {}
-    for name in PROJECTS:
-        video = folder / f"{name}.mp4"
-        args = ["render", str(EXAMPLES / f"{name}.eml"), "--video", str(video)]
-        assert main([*args, "--fps", FPS, "--size", SIZE, "--workers", "0"]) == 0
-        out[name] = _frames(folder / f"{name}_frames")
+    with pytest.MonkeyPatch.context() as patch:  # module-scoped: before the autouse fixture
+        patch.setattr(render_cmd.shutil, "which", lambda name: None)
+        for name in PROJECTS:
+            video = folder / f"{name}.mp4"
+            args = ["render", str(EXAMPLES / f"{name}.eml"), "--video", str(video)]
+            assert main([*args, "--fps", FPS, "--size", SIZE, "--workers", "0"]) == 0
+            out[name] = _frames(folder / f"{name}_frames")
     return out
 
 
