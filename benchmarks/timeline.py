@@ -4,8 +4,11 @@ Building the view (goal < 0.5 s), a full repaint of it and each update while dra
 (goal < 16 ms each), and the main window's appearance time from launch (goal < 1.5 s), each
 beside a baseline measured in the same run: a naive QGraphicsScene with one rect and one text
 item per clip (built, repainted, dragged), and a bare QMainWindow started the same way. Then
-speech lanes of synthesised lines: repainting them with their waveforms drawn afresh beside the
-same lanes with words only (goal < 16 ms), and building the waveform envelopes.
+releasing a drag, a trim and an undo on the same 10,000 clips (with 500 relations), solved and
+redrawn incrementally beside the full path (every time solved afresh, every conflict swept,
+every lane filled again) in the same run (goal <= 50 ms each). Then speech lanes of synthesised
+lines: repainting them with their waveforms drawn afresh beside the same lanes with words only
+(goal < 16 ms), and building the waveform envelopes.
 """
 
 from __future__ import annotations
@@ -34,6 +37,8 @@ N_CLIPS, N_CHARACTERS = 10_000, 4  # 4 characters x 10 tracks = 40 lanes (+ head
 N_LINES = 40  # speech lines, 10 per character
 SIZE = (1600, 900)
 GOAL_MS, BUILD_GOAL_S, LAUNCH_GOAL_S = 16.0, 0.5, 1.5
+EDIT_GOAL_MS = 50.0  # releasing a drag, a trim or an undo
+RELATION_EVERY = 20  # every 20th clip of a lane precedes the next one: 500 relations
 SENTENCES = (
     "Good morning, and welcome to the studio.",
     "The light falls across the stage as she turns to the window.",
@@ -74,6 +79,84 @@ def big_project() -> Project:
         )
         n += 1
     return p
+
+
+def edit_project() -> Project:
+    """big_project with relations: every RELATION_EVERY-th clip of a lane precedes the next."""
+    from studio.model.allen import AllenRelation
+    from studio.model.project import Relation
+
+    p = big_project()
+    for track in p.tracks:
+        for k in range(0, len(track.clips) - 1, RELATION_EVERY):
+            a, b = track.clips[k].id, track.clips[k + 1].id
+            p.relations.append(Relation(a, b, AllenRelation.PRECEDES))
+    return p
+
+
+def edit_figures(app: QApplication) -> tuple[list[str], bool]:
+    """Releasing a drag (its partner pushed to keep `precedes`), a trim and an undo: each
+    incremental beside the full path, on one view, in the same run; and whether the goal held."""
+    from studio.model.schedule_cache import full_solves
+    from studio.timeline.view import TimelineView
+    from studio.ui.session import Session
+
+    project = edit_project()
+    session = Session(project)
+    view = TimelineView(session)
+    view.resize(*SIZE)
+    view.show()
+    full = [False]
+    session.changed.connect(lambda _c: view.rebuild_all() if full[0] else view.rebuild())
+    track = project.tracks[0]
+    # The later clip of a relation, dragged back: the earlier one is pushed back to keep
+    # `precedes`, and no clip comes to overlap another (a lane stacking rows is laid out anew).
+    middle = len(track.clips) // 2 // RELATION_EVERY * RELATION_EVERY
+    dragged, trimmed = track.clips[middle + 1].id, track.clips[middle + 5].id
+    at_s = session.schedule.clip_ranges[dragged].start_s
+    view.view_box.setXRange(at_s - 10.0, at_s + 15.0, padding=0)  # snaps within 0.1 s
+    app.processEvents()
+
+    def release(clip_id: str, part: str, delta_s: float) -> float:
+        view.start_drag(clip_id, part)
+        view.update_drag(delta_s)
+        t0 = time.perf_counter()
+        assert view.finish_drag(), session.last_error
+        return (time.perf_counter() - t0) * 1000
+
+    def undo() -> float:
+        t0 = time.perf_counter()
+        session.stack.undo()
+        return (time.perf_counter() - t0) * 1000
+
+    def measure() -> tuple[float, float, float]:
+        drags, trims, undos = [], [], []
+        for _ in range(5):
+            drags.append(release(dragged, "move", -0.3))
+            app.processEvents()
+            undos.append(undo())
+            app.processEvents()
+            trims.append(release(trimmed, "end", -0.2))
+            app.processEvents()
+            undo()
+            app.processEvents()
+        return tuple(statistics.median(x) for x in (drags, trims, undos))  # type: ignore[return-value]
+
+    measure()  # warm: the caches a first edit builds
+    fast = measure()
+    full[0] = True
+    with full_solves():
+        slow = measure()
+    view.close()
+    lines = [
+        f"edits: {N_CLIPS} clips, {len(project.relations)} relations"
+        f" (incremental; full solve + rebuild of every lane, same run)"
+    ]
+    for label, a, b in zip(("drag release", "trim release", "undo"), fast, slow, strict=True):
+        lines.append(
+            f"  {label:17s} {a:7.1f} ms  (full {b:7.1f} ms)  goal <= {EDIT_GOAL_MS:.0f} ms"
+        )
+    return lines, all(x <= EDIT_GOAL_MS for x in fast)
 
 
 def speech_project() -> Project:
@@ -237,7 +320,7 @@ def main() -> int:
         f"  build             {build_ms:7.0f} ms  (naive scene {naive_build_ms:7.0f} ms)  goal < {BUILD_GOAL_S * 1000:.0f} ms"
     )
     print(
-        f"    of which the registration conflicts (find_conflicts) {conflicts_ms:.0f} ms; release (solve_move + push + rebuild) {release_ms:.0f} ms"
+        f"    of which the registration conflicts (find_conflicts) {conflicts_ms:.0f} ms; release (solve_move + push, no lane refreshed) {release_ms:.0f} ms"
     )
     print(
         f"  full repaint      {repaint:7.2f} ms  (naive scene {naive_repaint:7.2f} ms)  goal < {GOAL_MS:.0f} ms"
@@ -249,11 +332,15 @@ def main() -> int:
     print(
         f"  window appears in {launch:7.2f} s   (bare QMainWindow {bare:5.2f} s)  goal < {LAUNCH_GOAL_S} s"
     )
+    edits, edits_ok = edit_figures(app)
+    for line in edits:
+        print(line)
     ok = (
         build_ms < BUILD_GOAL_S * 1000
         and repaint < GOAL_MS
         and drag_ms < GOAL_MS
         and launch < LAUNCH_GOAL_S
+        and edits_ok
     )
     print("  all goals met" if ok else "  GOAL MISSED")
     for line in speech_figures(app):

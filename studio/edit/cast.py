@@ -7,6 +7,7 @@ import math
 from typing import Any, TypeVar
 
 from studio.core.ids import slug, unique_id
+from studio.edit import naming
 from studio.edit.base import (
     Change,
     Command,
@@ -108,7 +109,9 @@ class RemoveCharacter(Command):
 
     @property
     def label(self) -> str:
-        return f"Remove character {self.character_id}"
+        if self._character is None:  # not done yet: all it knows is the id
+            return f"Remove character {self.character_id}"
+        return f"Remove character {self._character.name or self.character_id}"
 
     def do(self, project: Project) -> Change:
         character = project.character(self.character_id)
@@ -150,7 +153,7 @@ class SetCharacterField(Command):
 
     @property
     def label(self) -> str:
-        return f"Set {self.field} of {self.character_id}"
+        return f"Set {self.field.replace('_', ' ')} of {naming.person(self.character_id)}"
 
     def do(self, project: Project) -> Change:
         character = project.character(self.character_id)
@@ -199,7 +202,7 @@ class RemoveProp(Command):
 
     @property
     def label(self) -> str:
-        return f"Remove prop {self.prop_id}"
+        return f"Remove prop {self.prop_id.replace('_', ' ')}"
 
     def do(self, project: Project) -> Change:
         prop = project.prop(self.prop_id)
@@ -222,7 +225,7 @@ class SetPropField(Command):
 
     @property
     def label(self) -> str:
-        return f"Set {self.field} of {self.prop_id}"
+        return f"Set {self.field.replace('_', ' ')} of prop {self.prop_id.replace('_', ' ')}"
 
     def do(self, project: Project) -> Change:
         prop = project.prop(self.prop_id)

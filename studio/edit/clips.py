@@ -8,6 +8,7 @@ import dataclasses
 from typing import Any
 
 from studio.core.time import TimeExpr
+from studio.edit import naming
 from studio.edit.base import (
     Change,
     Command,
@@ -26,6 +27,7 @@ from studio.model.content import (
     CONTENT_KIND,
     AnimationContent,
     ClipContent,
+    GestureContent,
     LightContent,
     MusicContent,
     SpeechContent,
@@ -35,7 +37,7 @@ from studio.model.project import Clip, Project, Relation, Track
 MAX_LOOPS = 100000
 """The most loops the EML reader accepts."""
 
-CLIP_FIELDS = ("start", "duration_s", "loops", "time_id", "content")
+CLIP_FIELDS = ("start", "duration_s", "loops", "time_id", "content", "offset_s")
 
 # The ranges the EML reader accepts, so that an edited project still loads: (low, high, open).
 CONTENT_RANGES: dict[tuple[type, str], tuple[float, float, bool]] = {
@@ -65,12 +67,29 @@ def check_clip(project: Project, track: Track, old: Clip | None, new: Clip) -> N
     if isinstance(new.loops, bool) or not isinstance(new.loops, int):
         raise ValueError(f"loops must be a whole number, not {new.loops!r}")
     check_range(new.loops, "loops", 1, MAX_LOOPS)
+    check_offset(new)
     if isinstance(new.content, AnimationContent):
         check_text(new.content.animation, "a body clip's animation")
     for (cls, name), (low, high, low_open) in CONTENT_RANGES.items():
         if isinstance(new.content, cls):
             check_range(getattr(new.content, name), name, low, high, low_open)
     check_clip_times(project, old, new)
+
+
+def check_offset(clip: Clip) -> None:
+    """ValueError unless the clip's in-point lies inside its first pass (and only what the
+    engine plays, a body animation or a gesture, has one)."""
+    offset_s = check_finite(clip.offset_s, "offset_s")
+    if offset_s == 0.0:
+        return
+    if not isinstance(clip.content, AnimationContent | GestureContent):
+        what = type(clip.content).__name__
+        raise ValueError(f"only a body animation or a gesture has an in-point, not {what}")
+    if clip.duration_s is None or not 0.0 < offset_s < clip.duration_s:
+        raise ValueError(
+            f"clip {clip.id}'s in-point ({offset_s:g} s) must lie inside its first pass"
+            f" ({clip.duration_s or 0:g} s)"
+        )
 
 
 class InsertClip(Command):
@@ -80,7 +99,10 @@ class InsertClip(Command):
 
     @property
     def label(self) -> str:
-        return f"Add clip {self.clip.id}"
+        if isinstance(self.clip.content, SpeechContent) and "/" in self.track_id:
+            who = naming.person(self.track_id.split("/", 1)[0])
+            return f"Add {who}'s line {naming.clip_words(self.clip)}"
+        return f"Add {naming.clip_words(self.clip)} to {naming.place(self.track_id)}"
 
     def do(self, project: Project) -> Change:
         track = project.track(self.track_id)
@@ -109,7 +131,9 @@ class RemoveClip(Command):
 
     @property
     def label(self) -> str:
-        return f"Remove clip {self.clip_id}"
+        if self._clip is None:  # not done yet: all it knows is the id
+            return f"Remove clip {self.clip_id}"
+        return f"Remove {naming.clip_words(self._clip)} from {naming.place(self._track_id)}"
 
     def do(self, project: Project) -> Change:
         track, index = project.find_clip(self.clip_id)
@@ -144,7 +168,13 @@ class MoveClip(Command):
 
     @property
     def label(self) -> str:
-        return f"Move clip {self.clip_id}"
+        if self._old is None:  # not done yet: all it knows is the id
+            return f"Move clip {self.clip_id}"
+        track_id, _index, clip = self._old
+        what = f"{naming.clip_words(clip)} ({naming.place(track_id)})"
+        if self.to_track_id and self.to_track_id != track_id:
+            return f"Move {what} to {naming.place(self.to_track_id)}"
+        return f"Move {what} {naming.seconds(self.delta_s)}"
 
     def do(self, project: Project) -> Change:
         track, index = project.find_clip(self.clip_id)
@@ -181,7 +211,8 @@ class ResizeClip(Command):
 
     @property
     def label(self) -> str:
-        return f"Resize clip {self.clip_id}"
+        end = ", keeping its end" if self.keep_end else ""
+        return f"Resize clip {self.clip_id} to {self.duration_s:.2f} s a pass{end}"
 
     def do(self, project: Project) -> Change:
         track, index = project.find_clip(self.clip_id)
@@ -189,6 +220,8 @@ class ResizeClip(Command):
         if clip.duration_s is None:
             raise ValueError(f"clip {clip.id} lasts as long as its content; it cannot be resized")
         check_range(self.duration_s, "duration_s", 0.0, float("inf"), low_open=True)
+        if self.duration_s <= clip.offset_s:
+            raise ValueError(f"clip {clip.id}'s pass cannot end before its in-point")
         self._old = (clip.start, clip.duration_s)
         if self.keep_end:
             clip.start = clip.start.shifted((clip.duration_s - self.duration_s) * clip.loops)
@@ -202,6 +235,61 @@ class ResizeClip(Command):
         return change([self.clip_id], [track.id])
 
 
+class TrimClip(Command):
+    """A trim or pace drag's result in one step: shifts the start by `start_delta_s` and sets
+    one pass's length, the loop count, the in-point and (for an animation, unless None) the
+    speed. Remembers the clip as it was; undo puts it back."""
+
+    def __init__(
+        self,
+        clip_id: str,
+        start_delta_s: float,
+        duration_s: float,
+        loops: int,
+        offset_s: float,
+        speed: float | None = None,
+    ) -> None:
+        self.clip_id, self.start_delta_s = clip_id, start_delta_s
+        self.duration_s, self.loops, self.offset_s, self.speed = duration_s, loops, offset_s, speed
+        self._old: Clip | None = None
+
+    @property
+    def label(self) -> str:
+        return f"Trim clip {self.clip_id}"
+
+    def do(self, project: Project) -> Change:
+        track, index = project.find_clip(self.clip_id)
+        clip = track.clips[index]
+        if clip.duration_s is None:
+            raise ValueError(f"clip {clip.id} lasts as long as its content; it cannot be trimmed")
+        content = clip.content
+        if self.speed is not None:
+            if not isinstance(content, AnimationContent):
+                raise ValueError(f"clip {clip.id} is not a body animation: it has no pace")
+            content = dataclasses.replace(content, speed=self.speed)
+        new = dataclasses.replace(
+            clip,
+            start=clip.start.shifted(check_finite(self.start_delta_s, "start_delta_s")),
+            duration_s=self.duration_s,
+            loops=self.loops,
+            offset_s=self.offset_s,
+            content=content,
+        )
+        check_clip(project, track, clip, new)
+        self._old = dataclasses.replace(clip)
+        for name in ("start", "duration_s", "loops", "offset_s", "content"):
+            setattr(clip, name, getattr(new, name))
+        return change([clip.id], [track.id])
+
+    def undo(self, project: Project) -> Change:
+        assert self._old is not None, "undo before do"
+        track, index = project.find_clip(self.clip_id)
+        clip = track.clips[index]
+        for name in ("start", "duration_s", "loops", "offset_s", "content"):
+            setattr(clip, name, getattr(self._old, name))
+        return change([self.clip_id], [track.id])
+
+
 class SetClipField(Command):
     """Sets one of the Clip fields `start`, `duration_s`, `loops`, `time_id` or `content`."""
 
@@ -211,7 +299,10 @@ class SetClipField(Command):
 
     @property
     def label(self) -> str:
-        return f"Set {self.field} of clip {self.clip_id}"
+        word = {"duration_s": "length", "time_id": "time id"}.get(self.field, self.field)
+        value = self.value if isinstance(self.value, str | int | float) else None
+        to = f" to {value:g}" if isinstance(value, float) else f" to {value}" if value else ""
+        return f"Set {word} of clip {self.clip_id}{to}"
 
     def do(self, project: Project) -> Change:
         track, index = project.find_clip(self.clip_id)
@@ -239,7 +330,13 @@ class SetContentField(Command):
 
     @property
     def label(self) -> str:
-        return f"Set {self.field} of clip {self.clip_id}"
+        value = self.value
+        shown = f" to {value:g}" if isinstance(value, float) else ""
+        if isinstance(value, str | int) and not isinstance(value, bool):
+            shown = f" to {naming.quoted(str(value))}" if isinstance(value, str) else f" to {value}"
+        elif hasattr(value, "value"):  # an enum member: its EML word
+            shown = f" to {value.value}"
+        return f"Set {self.field.replace('_', ' ')} of clip {self.clip_id}{shown}"
 
     def do(self, project: Project) -> Change:
         track, index = project.find_clip(self.clip_id)

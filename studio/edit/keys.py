@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from studio.core.time import times_equal
+from studio.edit import naming
 from studio.edit.base import (
     Change,
     Command,
@@ -78,7 +79,9 @@ class SetKey(Command):
 
     @property
     def label(self) -> str:
-        return f"Set key on {self.track_id}"
+        return (
+            f"Set {naming.key_words(self.key)} at {self.key.time} on {naming.place(self.track_id)}"
+        )
 
     def do(self, project: Project) -> Change:
         track = _key_track(project, self.track_id)
@@ -108,7 +111,9 @@ class RemoveKey(Command):
 
     @property
     def label(self) -> str:
-        return f"Remove key {self.index} of {self.track_id}"
+        if self._key is None:  # not done yet: all it knows is the index
+            return f"Remove key {self.index} of {naming.place(self.track_id)}"
+        return f"Remove {naming.key_words(self._key)} from {naming.place(self.track_id)}"
 
     def do(self, project: Project) -> Change:
         track = _key_track(project, self.track_id)
@@ -131,7 +136,8 @@ class MoveKey(Command):
 
     @property
     def label(self) -> str:
-        return f"Move key {self.index} of {self.track_id}"
+        shift = naming.seconds(self.delta_s)
+        return f"Move key {self.index} of {naming.place(self.track_id)} {shift}"
 
     def do(self, project: Project) -> Change:
         track = _key_track(project, self.track_id)

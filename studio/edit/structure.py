@@ -4,6 +4,7 @@ overrides, the head (title, settings, meta entries) and the imported animations 
 
 from __future__ import annotations
 
+from studio.edit import naming
 from studio.edit.base import Change, Command, change, check_index, check_range, check_text
 from studio.model.allen import AllenRelation
 from studio.model.content import AnimationContent
@@ -28,7 +29,7 @@ class AddRelation(Command):
     @property
     def label(self) -> str:
         r = self.relation
-        return f"Relate {r.a} {r.relation.value} {r.b}"
+        return f"Relate {r.a} {r.relation.value.replace('_', ' ')} {r.b}"
 
     def do(self, project: Project) -> Change:
         r = self.relation
@@ -56,7 +57,10 @@ class RemoveRelation(Command):
 
     @property
     def label(self) -> str:
-        return f"Remove relation {self.index}"
+        r = self._relation
+        if r is None:  # not done yet: all it knows is the index
+            return f"Remove relation {self.index}"
+        return f"Remove relation {r.a} {r.relation.value.replace('_', ' ')} {r.b}"
 
     def do(self, project: Project) -> Change:
         check_index(project.relations, self.index, "relation")
@@ -134,7 +138,7 @@ class SetTitle(Command):
 
     @property
     def label(self) -> str:
-        return "Rename project"
+        return f"Rename project to {naming.quoted(self.title)}"
 
     def do(self, project: Project) -> Change:
         check_text(self.title, "the title")

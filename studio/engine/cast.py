@@ -110,7 +110,8 @@ class CastEvaluator:
         by floor division as the one-frame path does (at a pass boundary it can differ from
         floor(u / pass) by one)."""
         a = self.arrays
-        u = np.clip(t[None, :] - a.start_s[:, None], 0.0, (a.pass_s * a.loops)[:, None])
+        length = (a.pass_s * a.loops - a.offset_s)[:, None]
+        u = np.clip(t[None, :] - a.start_s[:, None], 0.0, length) + a.offset_s[:, None]
         safe = np.where(a.pass_s > 0, a.pass_s, 1.0)[:, None]
         passes = np.floor_divide(u, safe) if exact_passes else np.floor(u / safe)
         k = np.where(a.pass_s[:, None] > 0, np.minimum(passes, (a.loops - 1)[:, None]), 0.0)

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from studio.engine.clip_plan import CharacterPlan, ClipPlan
+from studio.engine.clip_plan import CharacterPlan, ClipPlan, in_point_translation
 from studio.engine.heading import CastTurns, yaw
-from studio.engine.motion import LoopMode, Motion, Posture
+from studio.engine.motion import LoopMode, Motion
 
 Float = NDArray[np.float64]
 Int = NDArray[np.int64]
@@ -42,6 +42,7 @@ class ClipArrays:
 
     start_s: Float
     pass_s: Float
+    offset_s: Float  # the in-point: how far into its first pass each clip starts
     loops: Float
     speed: Float
     duration_s: Float  # of the motion's one pass at its natural pace
@@ -115,6 +116,7 @@ def _clip_rows(clips: Sequence[ClipPlan]) -> dict[str, Float]:
     return {
         "start_s": column([p.start_s for p in clips]),
         "pass_s": column([p.pass_s for p in clips]),
+        "offset_s": column([p.offset_s for p in clips]),
         "loops": column([float(p.loops) for p in clips]),
         "speed": column([p.speed for p in clips]),
         "duration_s": column([p.motion.duration_s for p in clips]),
@@ -131,9 +133,7 @@ def _travel(clips: Sequence[ClipPlan], owner: Sequence[int], rows: Sequence[int]
     first, advance = np.zeros((len(moving), 3)), np.zeros((len(moving), 3))
     for r, i in enumerate(moving):
         motion = clips[i].motion
-        first[r] = motion.table.translation[0]
-        if motion.starts_in is not Posture.STANDING:
-            first[r, 1] = 0.0  # it starts low: its height as keyed
+        first[r] = in_point_translation(motion, clips[i].in_point_s)
         if motion.loop is LoopMode.CYCLE:
             advance[r] = motion.advance_m
     turn_rad = np.array([clips[i].travel_turn_rad for i in moving], np.float64)

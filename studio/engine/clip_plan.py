@@ -51,10 +51,21 @@ class ClipPlan:
     blend_s: float
     hold_s: float | None  # a successor starts this long after the end: hold, then cross-fade
     travel_turn_rad: float = 0.0  # the turns done before the clip starts: it travels that way
+    offset_s: float = 0.0  # the in-point: how far into its first pass the clip starts
+
+    @property
+    def length_s(self) -> float:
+        """How long the clip plays: its passes less the part of the first cut by the in-point."""
+        return self.pass_s * self.loops - self.offset_s
 
     @property
     def end_s(self) -> float:
-        return self.start_s + self.pass_s * self.loops
+        return self.start_s + self.length_s
+
+    @property
+    def in_point_s(self) -> float:
+        """Where in the motion the clip starts playing (motion seconds)."""
+        return min(self.offset_s * self.speed, self.motion.duration_s)
 
     @property
     def active_until_s(self) -> float:
@@ -72,15 +83,16 @@ class ClipPlan:
         return spans
 
     def motion_time(self, t: Float) -> tuple[Float, Float]:
-        """(time into the motion, completed passes) at project times `t`."""
-        u = np.clip(t - self.start_s, 0.0, self.pass_s * self.loops)
+        """(time into the motion, completed passes) at project times `t`: the clip's time runs
+        from its in-point, `offset_s` into the first pass."""
+        u = np.clip(t - self.start_s, 0.0, self.length_s) + self.offset_s
         k = np.minimum(np.floor(u / self.pass_s), self.loops - 1) if self.pass_s > 0 else 0 * u
         within = u - k * self.pass_s
         return np.minimum(within * self.speed, self.motion.duration_s), k
 
     def motion_time_at(self, t: float) -> tuple[float, int]:
         """`motion_time` for one time, in plain floats (the one-frame path)."""
-        u = min(max(t - self.start_s, 0.0), self.pass_s * self.loops)
+        u = min(max(t - self.start_s, 0.0), self.length_s) + self.offset_s
         k = min(int(u // self.pass_s), self.loops - 1) if self.pass_s > 0 else 0
         return min((u - k * self.pass_s) * self.speed, self.motion.duration_s), k
 
@@ -109,14 +121,22 @@ class ClipPlan:
             return out
         mt, k = self.motion_time(t[started])
         table = self.motion.table
-        first = table.sample_translation(np.zeros(1))[0]
-        if self.motion.starts_in is not Posture.STANDING:
-            first = first * np.array([1.0, 0.0, 1.0])  # it starts low: its height as keyed
+        first = in_point_translation(self.motion, self.in_point_s)
         offset = table.sample_translation(mt) - first
         if self.motion.loop is LoopMode.CYCLE:
             offset = offset + k[:, None] * self.motion.advance_m
         out[started] = offset
         return out
+
+
+def in_point_translation(motion: Motion, in_point_s: float) -> Float:
+    """Where a clip's root travel counts from: across, the motion's root at the clip's in-point
+    (a trimmed walk does not jump ahead by what was cut); up, its height at the first frame, or
+    none when it starts low (its height as keyed)."""
+    table = motion.table
+    first: Float = table.sample_translation(np.array([in_point_s]))[0].copy()
+    first[1] = 0.0 if motion.starts_in is not Posture.STANDING else table.translation[0, 1]
+    return first
 
 
 @dataclass

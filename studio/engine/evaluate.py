@@ -9,7 +9,8 @@ below 1 mix layers (weighted combined animation). A one-key motion is a stance (
 
 Clip time: a clip plays `loops` passes of `duration_s` seconds each; within a pass the motion
 runs at `speed` times its natural pace from its start, holding its last pose if the pass is
-longer (OTIO's source range and time scalar). Root travel (walk, run) accumulates over cycle
+longer (OTIO's source range and time scalar). A clip's in-point `offset_s` cuts its first pass:
+it starts that far into the pass (a trimmed start), and root travel counts from there. Root travel (walk, run) accumulates over cycle
 passes and stays after the clip ends; the root's height returns to rest.
 
 Turns and postures (studio.engine.heading, docs/motions.md): a clip's `turn_deg` turns the
@@ -140,7 +141,7 @@ def _compile(
     starts = [(schedule.clip_ranges[c.id].start_s, set(row)) for c, _, row, _ in raw]
     legs = [any(row.get(j) == 2 for j in LEG_JOINTS) for _, _, row, _ in raw]
     turns = tuple(
-        Turn(start, start + c.duration_s * c.loops, math.radians(playing.turn_deg))
+        Turn(start, start + c.duration_s * c.loops - c.offset_s, math.radians(playing.turn_deg))
         for (start, _), (c, _, _, playing) in zip(starts, raw, strict=True)
         if playing.turn_deg != 0.0 and c.duration_s is not None
     )
@@ -172,6 +173,7 @@ def _compile(
                 max(1e-3, min(BLEND_S, 0.25 * span.duration_s)),
                 hold,
                 turned_at_rad(turns, span.start_s),
+                clip.offset_s,
             )
         )
     heading = quat.from_axis_angle((0.0, 1.0, 0.0), np.radians(character.heading_deg))

@@ -6,13 +6,13 @@ project. The planner's policy (who stays, who moves and by how much): docs/relat
 
 from __future__ import annotations
 
-import copy
 import math
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from studio.core.time import TIME_TOLERANCE_S, TimeRange
+from studio.edit import naming
 from studio.edit.base import Command, Macro, check_finite, time_owners
 from studio.edit.clips import MoveClip, ResizeClip, SetClipField, SetContentField
 from studio.edit.structure import AddRelation, RemoveRelation
@@ -90,18 +90,24 @@ class _Plan:
     length: dict[str, float] = field(default_factory=dict)
     resize: set[str] = field(default_factory=set)
     notes: dict[Relation, str] = field(default_factory=dict)
+    offsets: dict[str, float] = field(default_factory=dict)
+    """Clips a start trim cut into -> how much of their first pass it cut (Clip.offset_s)."""
 
     @staticmethod
     def of(project: Project, schedule: Schedule, relations: Iterable[Relation]) -> _Plan:
         before = dict(schedule.clip_ranges)
-        owners = time_owners(project)
+        clips = [c for _, c in project.clips()]
+        referring = [c for c in clips if c.start.ref]
+        owners = time_owners(project) if referring else {}  # most big projects have none
         owner: dict[str, str] = {}
-        for _, clip in project.clips():
+        for clip in referring:
             o = owners.get(clip.start.ref) if clip.start.ref else None
             if clip.id in before and o is not None and o.id in before and o.id != clip.id:
                 owner[clip.id] = o.id
-        loops = {c.id: c.loops for _, c in project.clips() if c.duration_s is not None}
-        return _Plan(before, owner, loops, list(relations))
+        loops = {c.id: c.loops for c in clips if c.duration_s is not None}
+        plan = _Plan(before, owner, loops, list(relations))
+        plan.offsets = {c.id: c.offset_s for c in clips if c.offset_s}
+        return plan
 
     def followed(self, clip_id: str) -> float:
         """How far a clip moves: its own shift once placed, else that of the time it refers to."""
@@ -196,9 +202,15 @@ def _propagate(plan: _Plan, seeds: Iterable[str], fit: LengthFit = _fit_length) 
 def _commands(plan: _Plan) -> list[Command]:
     """Resizes, then moves; a clip that refers to a moved time moves only by the difference."""
     commands: list[Command] = [
-        ResizeClip(c, plan.length[c] / plan.loops[c]) for c in plan.before if c in plan.resize
+        # A clip lasts its passes less the cut: each pass is (length + cut) / passes.
+        ResizeClip(c, (plan.length[c] + plan.offsets.get(c, 0.0)) / plan.loops[c])
+        for c in plan.before
+        if c in plan.resize
     ]
+    moving = plan.shift.keys() | plan.owner.keys()  # any other clip stays where it is
     for c in plan.before:
+        if c not in moving:
+            continue
         o = plan.owner.get(c)
         own = plan.followed(c) - (plan.followed(o) if o is not None else 0.0)
         if abs(own) >= _NO_MOVE_S:
@@ -209,12 +221,17 @@ def _commands(plan: _Plan) -> list[Command]:
 def _verify(
     project: Project, before: Schedule, commands: Sequence[Command], notes: dict[Relation, str]
 ) -> list[str]:
-    """Applies `commands` to a copy and names every relation that does not hold afterwards."""
-    trial, trial_commands = copy.deepcopy((project, list(commands)))
-    Macro("trial", trial_commands).do(trial)
-    after = resolve(trial)
+    """Applies `commands` and names every relation that does not hold afterwards; then takes
+    them back (undo restores exactly, and the schedule after a few moves is solved again only
+    where they reached: a copy of a big project would cost more than the whole check)."""
+    trial = Macro("trial", list(commands))
+    trial.do(project)
+    try:
+        after, relations = resolve(project), list(project.relations)
+    finally:
+        trial.undo(project)
     problems: list[str] = []
-    for r in trial.relations:
+    for r in relations:
         a, b = after.clip_ranges.get(r.a), after.clip_ranges.get(r.b)
         if a is None or b is None:
             problems.append(f"{describe(r)} cannot be checked: a clip has no resolved time")
@@ -243,8 +260,18 @@ def solve_move(project: Project, clip_id: str, delta_s: float) -> TemporalEdit:
     _propagate(plan, [clip_id])
     commands = _commands(plan)
     dragged = sorted(c for c, d in plan.shift.items() if c != clip_id and abs(d) >= _NO_MOVE_S)
-    label = f"Move clip {clip_id}" + (f" with {', '.join(dragged)}" if dragged else "")
+    followers = f"{len(dragged)} related clip" + ("s" if len(dragged) > 1 else "")
+    label = f"Move {_moved_words(project, clip_id, delta)}" + (
+        f" with {followers}" if dragged else ""
+    )
     return TemporalEdit(Macro(label, commands), _verify(project, schedule, commands, plan.notes))
+
+
+def _moved_words(project: Project, clip_id: str, delta_s: float) -> str:
+    """What a drag moved, for History: "walk (John's legs) +0.50 s"."""
+    track, index = project.find_clip(clip_id)
+    clip = track.clips[index]
+    return f"{naming.clip_words(clip)} ({naming.place(track.id)}) {naming.seconds(delta_s)}"
 
 
 # -- Campos et al.'s operations ----------------------------------------------------------------
@@ -325,7 +352,7 @@ def make_equals(project: Project, a: str, b: str) -> Macro:
         raise ValueError(f"clip {b} lasts as long as its content; its pace cannot be changed")
     if ra.duration_s <= TIME_TOLERANCE_S:
         raise ValueError(f"clip {a} has no length for {b} to fit")
-    pace: list[Command] = [ResizeClip(b, ra.duration_s / clip.loops)]
+    pace: list[Command] = [ResizeClip(b, (ra.duration_s + clip.offset_s) / clip.loops)]
     if isinstance(clip.content, AnimationContent):
         speed = clip.content.speed * rb.duration_s / ra.duration_s
         pace.append(SetContentField(b, "speed", speed))
@@ -349,7 +376,8 @@ def repeat(project: Project, clip_id: str, times: int) -> Macro:
     if span is not None and times != clip.loops:
         plan = _Plan.of(project, schedule, project.relations)
         plan.shift[clip_id] = 0.0
-        plan.length[clip_id] = span.duration_s / clip.loops * times
+        one_pass_s = (span.duration_s + clip.offset_s) / clip.loops
+        plan.length[clip_id] = one_pass_s * times - clip.offset_s
         _propagate(plan, [clip_id])
         commands += _commands(plan)
     return Macro(f"Repeat clip {clip_id} {times} times", commands)

@@ -65,6 +65,9 @@ class Clip:
 
     `duration_s` is one pass; `None` means "as long as its content" (speech, for one).
     `time_id`, if set, names the clip's start so other times can refer to it (EML `timeId`).
+    `offset_s` is the clip's in-point (EML `clipBegin`): how far into its first pass it starts,
+    in seconds of the clip's own time (0 <= offset_s < duration_s), so a trimmed start cuts the
+    content instead of pacing it up; the clip lasts `duration_s * loops - offset_s` seconds.
     """
 
     id: str
@@ -73,6 +76,7 @@ class Clip:
     duration_s: float | None = None
     loops: int = 1
     time_id: str | None = None
+    offset_s: float = 0.0
 
     @property
     def name(self) -> str:
@@ -163,6 +167,16 @@ class Settings:
     viseme_set: VisemeSet = VisemeSet.MINIMAL
 
 
+@dataclass(frozen=True)
+class Marker:
+    """A named point on the timeline (M in the window): `time_s` project seconds. Its `id` is
+    its own (`mk1`, ...), apart from the clips' ids."""
+
+    id: str
+    time_s: float
+    name: str
+
+
 @dataclass
 class Project:
     title: str = "Untitled"
@@ -175,6 +189,8 @@ class Project:
     registration: dict[str, dict[str, int]] = field(default_factory=dict)
     """Per library animation, joint -> 0/1/2 values that override the library's table."""
     meta: dict[str, str] = field(default_factory=dict)
+    markers: list[Marker] = field(default_factory=list)
+    """Named points on the timeline, in time order."""
 
     # -- lookups -------------------------------------------------------------------------
     def character(self, character_id: str) -> Character:
@@ -188,6 +204,12 @@ class Project:
             if p.id == prop_id:
                 return p
         raise KeyError(prop_id)
+
+    def marker(self, marker_id: str) -> Marker:
+        for m in self.markers:
+            if m.id == marker_id:
+                return m
+        raise KeyError(marker_id)
 
     def track(self, track_id_: str) -> Track:
         for t in self.tracks:

@@ -10,130 +10,48 @@ with `t1` at 0 has `origin_s = -0.1`, and every reported time is document time m
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 
-from studio.core.time import MAX_CLOCK_VALUE_S, TimeExpr, TimeRange, format_number
-from studio.model.allen import relation_between
+from studio.core.time import TimeExpr, TimeRange, format_number
 from studio.model.content import SpeechContent
-from studio.model.markup import MarkerEvent, SpeechLayout, SpeechWord, layout
+from studio.model.markup import MarkerEvent, layout
 from studio.model.project import Clip, Project
+from studio.model.schedule_cache import cached_resolve
+from studio.model.schedule_types import (
+    EMPHASIS_STRETCH,
+    MAX_PROJECT_S,
+    PAUSE_AFTER_S,
+    SECONDS_PER_LETTER,
+    SHORTEST_WORD_S,
+    Schedule,
+    SpeechTimes,
+    Subject,
+    TimingProblem,
+    WordTime,
+    clip_pass_s,
+    estimate_word_times,
+    relation_warning,
+    speech_warning,
+    too_long,
+)
 from studio.model.speech_timing import SpeechTiming
 
-Subject = tuple[str, ...]
-"""What a problem is about: ("clip", id), ("key", track id, index) or ("marker", name)."""
-
-
-MAX_PROJECT_S = MAX_CLOCK_VALUE_S
-"""No clip may start or end further than this from the project's start (a clip of 1e6 s looped
-1e5 times would ask export for terabytes of frames)."""
-
-
-@dataclass(frozen=True)
-class TimingProblem:
-    subject: Subject
-    attribute: str
-    message: str
-    unknown_ref: str | None = None
-    """For an unknown time id: the id."""
-
-
-@dataclass(frozen=True)
-class WordTime:
-    text: str
-    start_s: float
-    end_s: float
-
-
-# The estimate used before synthesis: seconds per letter, shortest word, pauses after punctuation.
-SECONDS_PER_LETTER = 0.06
-SHORTEST_WORD_S = 0.18
-EMPHASIS_STRETCH = 1.2
-PAUSE_AFTER_S = {",": 0.2, ";": 0.25, ":": 0.25, ".": 0.4, "!": 0.4, "?": 0.4}
-
-
-def estimate_word_times(words: tuple[SpeechWord, ...]) -> list[tuple[float, float]]:
-    """(start, end) seconds from the start of speech, for text nobody has synthesised yet."""
-    times: list[tuple[float, float]] = []
-    t = 0.0
-    for w in words:
-        t += w.pause_before_s
-        letters = sum(ch.isalnum() for ch in w.text)
-        d = max(SHORTEST_WORD_S, SECONDS_PER_LETTER * letters)
-        if w.emphasis:
-            d *= EMPHASIS_STRETCH
-        times.append((t, t + d))
-        t += d + PAUSE_AFTER_S.get(w.text[-1:], 0.0)
-    return times
-
-
-@dataclass
-class SpeechTimes:
-    layout: SpeechLayout
-    word_offsets: list[tuple[float, float]]
-    estimated: bool = True
-    words: list[str] = field(default_factory=list)
-    mark_offsets: dict[str, float] = field(default_factory=dict)
-    length_s: float | None = None
-
-    @staticmethod
-    def of(lay: SpeechLayout, timing: SpeechTiming | None) -> SpeechTimes:
-        """Synthesised times where there are some, else the estimate from the text."""
-        if timing is None:
-            return SpeechTimes(
-                lay, estimate_word_times(lay.words), True, [w.text for w in lay.words]
-            )
-        return SpeechTimes(
-            lay,
-            [(w.start_s, w.end_s) for w in timing.words],
-            timing.estimated,
-            [w.text for w in timing.words],
-            dict(timing.marks),
-            timing.duration_s,
-        )
-
-    @property
-    def duration_s(self) -> float:
-        if self.length_s is not None:
-            return self.length_s
-        return self.word_offsets[-1][1] if self.word_offsets else 0.0
-
-    def marker_time(self, name: str, word: int, event: MarkerEvent) -> float:
-        if name in self.mark_offsets:
-            return self.mark_offsets[name]
-        return self.marker_offset(word, event)
-
-    def marker_offset(self, word: int, event: MarkerEvent) -> float:
-        if not self.word_offsets or word < 0:
-            return 0.0
-        if word >= len(self.word_offsets):
-            return self.duration_s
-        start, end = self.word_offsets[word]
-        return start if event is MarkerEvent.ON_START else end
-
-
-@dataclass
-class Schedule:
-    origin_s: float = 0.0
-    time_ids: dict[str, float] = field(default_factory=dict)
-    clip_ranges: dict[str, TimeRange] = field(default_factory=dict)
-    key_times: dict[tuple[str, int], float] = field(default_factory=dict)
-    words: dict[str, list[WordTime]] = field(default_factory=dict)
-    marks: dict[str, dict[str, float]] = field(default_factory=dict)
-    problems: list[TimingProblem] = field(default_factory=list)
-    warnings: list[TimingProblem] = field(default_factory=list)
-
-    @property
-    def duration_s(self) -> float:
-        ends = [r.end_s for r in self.clip_ranges.values()] + list(self.key_times.values())
-        return max(ends, default=0.0)
-
-    def to_project_time(self, document_s: float) -> float:
-        return document_s - self.origin_s
-
-    def to_document_time(self, project_s: float) -> float:
-        return project_s + self.origin_s
+__all__ = [
+    "EMPHASIS_STRETCH",
+    "MAX_PROJECT_S",
+    "PAUSE_AFTER_S",
+    "SECONDS_PER_LETTER",
+    "SHORTEST_WORD_S",
+    "Schedule",
+    "SpeechTimes",
+    "Subject",
+    "TimingProblem",
+    "WordTime",
+    "clip_pass_s",
+    "estimate_word_times",
+    "resolve",
+    "resolve_full",
+]
 
 
 class _Resolver:
@@ -202,17 +120,6 @@ class _Resolver:
         return self.starts[clip_id]
 
 
-def clip_pass_s(clip: Clip, speech: SpeechTimes | None) -> float:
-    if clip.duration_s is not None:
-        return clip.duration_s
-    return speech.duration_s if speech is not None else 0.0
-
-
-def _too_long(start_s: float, length_s: float) -> bool:
-    end_s = start_s + length_s
-    return not (math.isfinite(end_s) and abs(start_s) <= MAX_PROJECT_S and end_s <= MAX_PROJECT_S)
-
-
 def _too_long_problem(clip: Clip, end_s: float) -> TimingProblem:
     attribute = "loops" if clip.loops > 1 else "duration"
     return TimingProblem(
@@ -226,14 +133,21 @@ def _too_long_problem(clip: Clip, end_s: float) -> TimingProblem:
 def resolve(project: Project, timings: Mapping[str, SpeechTiming] | None = None) -> Schedule:
     """Every clip's range, key's time and time id's value, in project time.
 
-    `timings` are synthesised speech timings by clip id; speech without one is estimated."""
+    `timings` are synthesised speech timings by clip id; speech without one is estimated.
+    After an edit of a few clips only what depends on them is solved again (schedule_cache.py:
+    the result is the one `resolve_full` gives, which solves everything)."""
+    return cached_resolve(project, timings or {}, resolve_full)
+
+
+def resolve_full(project: Project, timings: Mapping[str, SpeechTiming] | None = None) -> Schedule:
+    """`resolve`, every time value solved afresh (the baseline the incremental path equals)."""
     r = _Resolver(project, timings or {})
     doc_ranges: dict[str, TimeRange] = {}
     for _, clip in project.clips():
         start = r.clip_start(clip.id)
         if start is not None:
-            length = clip_pass_s(clip, r.speech.get(clip.id)) * clip.loops
-            if _too_long(start, length):  # an error; the range is kept for those who edit it
+            length = clip_pass_s(clip, r.speech.get(clip.id)) * clip.loops - clip.offset_s
+            if too_long(start, length):  # an error; the range is kept for those who edit it
                 r.problems.append(_too_long_problem(clip, start + length))
             doc_ranges[clip.id] = TimeRange(start, length)
     doc_keys: dict[tuple[str, int], float] = {}
@@ -272,14 +186,7 @@ def _speech_report(project: Project, r: _Resolver, s: Schedule) -> None:
             for m in times.layout.markers
         }
         if times.estimated and times.layout.words:
-            s.warnings.append(
-                TimingProblem(
-                    ("clip", clip_id),
-                    "time",
-                    f"speech {clip_id} is not synthesised yet: its word and marker times are"
-                    " estimated from the text",
-                )
-            )
+            s.warnings.append(speech_warning(clip_id))
 
 
 def _relation_report(project: Project, s: Schedule, guessed: set[str]) -> None:
@@ -289,13 +196,6 @@ def _relation_report(project: Project, s: Schedule, guessed: set[str]) -> None:
         a, b = s.clip_ranges.get(rel.a), s.clip_ranges.get(rel.b)
         if a is None or b is None:
             continue
-        actual = relation_between(a, b)
-        if actual is not rel.relation:
-            s.warnings.append(
-                TimingProblem(
-                    ("relation", str(i)),
-                    "type",
-                    f"relation '{rel.a} {rel.relation.value} {rel.b}' does not hold:"
-                    f" the clips stand '{actual.value}'",
-                )
-            )
+        warning = relation_warning(i, rel, a, b)
+        if warning is not None:
+            s.warnings.append(warning)

@@ -34,6 +34,7 @@ FAR_M = 200.0
 __all__ = [  # the default framing and its turn are the director's, named here too
     "CameraView",
     "FramingTurn",
+    "close_up_camera",
     "default_turn",
     "framing_camera",
     "from_shot",
@@ -125,6 +126,23 @@ def orbit_camera(
     )
     eye = np.asarray(target_m, np.float64) + offset
     return CameraView((float(eye[0]), float(eye[1]), float(eye[2])), target_m, field_of_view_rad)
+
+
+CLOSE_UP_DISTANCE_M = 0.75  # from the face: a head and a little of the shoulders fill the picture
+CLOSE_UP_FOV_RAD = math.radians(24.0)
+
+
+def close_up_camera(
+    head_m: tuple[float, float, float], facing: tuple[float, float, float]
+) -> CameraView:
+    """A camera in front of a face: `head_m` is the middle of the head, `facing` the way the
+    face looks (its level part is used; a face looking straight up or down is filmed from +Z)."""
+    forward = np.array([facing[0], 0.0, facing[2]])
+    length = float(np.linalg.norm(forward))
+    forward = forward / length if length > 1e-6 else np.array([0.0, 0.0, 1.0])
+    head = np.asarray(head_m, np.float64)
+    eye = head + forward * CLOSE_UP_DISTANCE_M
+    return CameraView(_vec(eye), _vec(head), CLOSE_UP_FOV_RAD)
 
 
 def framing_camera(

@@ -26,7 +26,7 @@ from studio.engine.sites import body_sites
 from studio.face.model import face_model
 from studio.model.kinds import LightRole, VisemeSet
 from studio.model.project import Project
-from studio.preview.camera import CameraView, from_shot
+from studio.preview.camera import CameraView, close_up_camera, from_shot
 
 Float = NDArray[np.float64]
 Color = tuple[float, float, float]
@@ -129,6 +129,20 @@ def head_top(frame: CharacterFrame) -> Float:
     offset = sk.rest_point(body_sites()["skull_tip"].position_m) - sk.centers[j]
     top: Float = frame.joint_positions[j] + frame.global_matrices[j] @ offset
     return top
+
+
+def close_up(scene: Scene, character_id: str) -> CameraView | None:
+    """A camera filming `character_id`'s face from the front at this moment (None if the
+    character is not in the scene). H-Anim figures face +Z in their head's frame."""
+    frame = next((c for c in scene.characters if c.character_id == character_id), None)
+    if frame is None:
+        return None
+    j = frame.skeleton.index("skullbase")
+    # The skull base is about at the ears, the skull tip above the forehead: the eyes and
+    # the mouth lie around a third of the way up.
+    middle = frame.joint_positions[j] + (head_top(frame) - frame.joint_positions[j]) * 0.3
+    facing = frame.global_matrices[j] @ np.array([0.0, 0.0, 1.0])
+    return close_up_camera(_vec(middle), _vec(facing))
 
 
 def forward_kinematics(

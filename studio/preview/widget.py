@@ -22,7 +22,7 @@ from PySide6.QtWidgets import QLabel, QSizePolicy, QStackedWidget, QWidget
 
 from studio.preview.camera import CameraView, orbit_camera
 from studio.preview.renderer import BACKGROUND, Renderer, offscreen_renderer
-from studio.preview.scene import Scene
+from studio.preview.scene import Scene, close_up
 
 IMAGE_SIZE = (320, 240)
 """The off-screen fallback's picture, in pixels."""
@@ -101,11 +101,31 @@ class WidgetRenderer(Renderer):
         self.draw_scene(scene, camera)  # the renderer's draw: LOD, culling, the floor's offset
 
 
+CLOSE_UP = "close-up:"  # a camera mode "close-up:ID" films that character's face
+
+
+def check_camera_mode(mode: str) -> None:
+    """Refuse a camera mode that is not "director", "free" or "close-up:CHARACTER_ID"."""
+    if mode not in ("director", "free") and not (
+        mode.startswith(CLOSE_UP) and mode[len(CLOSE_UP) :]
+    ):
+        raise ValueError(f"the camera is 'director', 'free' or '{CLOSE_UP}CHARACTER', not {mode!r}")
+
+
+def mode_camera(mode: str, scene: Scene) -> CameraView:
+    """The camera a non-free mode films with: a close-up of a face, else the director's."""
+    if mode.startswith(CLOSE_UP):
+        view = close_up(scene, mode[len(CLOSE_UP) :])
+        if view is not None:
+            return view
+    return scene.camera
+
+
 class GLPreview(QOpenGLWidget):
     """The renderer in a QOpenGLWidget. `failed(reason)` when no GL context can be had."""
 
     failed = Signal(str)
-    camera_mode_changed = Signal(str)  # "director" or "free"
+    camera_mode_changed = Signal(str)  # "director", "free" or "close-up:ID"
 
     def __init__(self, scene_source: SceneSource, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -161,12 +181,11 @@ class GLPreview(QOpenGLWidget):
             self.reason = f"cannot draw: {e}"
 
     def camera(self, scene: Scene) -> CameraView:
-        return self.free.view() if self.mode == "free" else scene.camera
+        return self.free.view() if self.mode == "free" else mode_camera(self.mode, scene)
 
     # -- camera ------------------------------------------------------------------------
     def set_camera_mode(self, mode: str) -> None:
-        if mode not in ("director", "free"):
-            raise ValueError(f"the camera is 'director' or 'free', not {mode!r}")
+        check_camera_mode(mode)
         if mode == self.mode:
             return
         if mode == "free" and self._last is not None:
@@ -266,6 +285,7 @@ class PreviewView(QStackedWidget):
         self.refresh()
 
     def set_camera_mode(self, mode: str) -> None:
+        check_camera_mode(mode)
         if self.gl is not None:
             self.gl.set_camera_mode(mode)
             return
@@ -287,7 +307,7 @@ class PreviewView(QStackedWidget):
             scene = self.scene_source(IMAGE_SIZE[0] / IMAGE_SIZE[1])
             if scene is None:
                 return
-            camera = self._free.view() if self.mode == "free" else None
+            camera = self._free.view() if self.mode == "free" else mode_camera(self.mode, scene)
             pixels = self._renderer.render(scene, camera)
         except Exception as e:
             self.image.setText(f"Cannot render: {e}")

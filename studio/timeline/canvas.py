@@ -19,23 +19,32 @@ from PySide6.QtCore import QEvent, QPointF, QRect, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QResizeEvent, QWheelEvent
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
-from studio.edit import Command
+from studio.edit import Change, Command
+from studio.engine.conflict_cache import ConflictIndex
 from studio.engine.library import MotionLibrary
 from studio.model.project import Project
 from studio.model.schedule import Schedule
 from studio.speech.audio_io import recorded_audio
 from studio.timeline.axes import LaneAxis, TimeAxis
+from studio.timeline.incremental import (
+    LiveConflictTexts,
+    Refresh,
+    RelationLinks,
+    plan_refresh,
+    relaid,
+)
 from studio.timeline.items import LANE_FILL, LaneItem
 from studio.timeline.lane_scroll import LaneScrollBar, StickyHeader, sticky_label
 from studio.timeline.lanes import (
     Lane,
     LaneContent,
-    conflict_texts,
+    empty_hideable,
     header_content,
     lane_content,
     layout_lanes,
-    relation_links,
+    row_content,
 )
+from studio.timeline.markers import MarkerOverlay
 from studio.timeline.overlays import GhostItem, LinksItem
 from studio.timeline.painting import TimelineColours, cosmetic_pen
 from studio.timeline.waveform import WaveformEnvelope, WaveformStore
@@ -71,12 +80,18 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
     selectionChanged = Signal(object)  # frozenset of clip ids
     playheadMoved = Signal(float)
     _built = False  # palette events come while pyqtgraph sets the widget up: wait for the end
+    _listening = False  # rebuild() hears of the session's changes once it has been built
+    _pending: Change | None = None  # what the session changed since the last rebuild
+    _drawn: tuple[Project, Schedule, bool] | None = None  # what the lanes show, waveforms on
+    _track_of: dict[str, str]  # clip id -> the track it was on when its lane was last drawn
+    _relation_links: RelationLinks
 
     def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setToolTip("")
         self.session = session
         self.collapsed: frozenset[str] = frozenset()
+        self.hide_empty = False  # leave out characters' empty body and gesture lanes
         self.selection: frozenset[str] = frozenset()
         self.lanes: list[Lane] = []
         self.items: list[LaneItem] = []
@@ -112,6 +127,8 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         self.sticky = StickyHeader(self.viewport())
         for item in (self.ghost, self.links, self.playhead, self.band):
             self.plot.addItem(item, ignoreBounds=True)
+        self.marker_overlay = MarkerOverlay(self.plot, self.colours)  # markers, I/O range
+        self._connect_markers(self.marker_overlay)
         self._apply_colours()
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.rebuild()
@@ -151,6 +168,7 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
         for overlay in (self.ghost, self.links):
             overlay.colours = c
             overlay.update()
+        self.marker_overlay.set_colours(c)
         for item in self.items:
             item.set_colours(c)
         self.viewport().update()
@@ -163,6 +181,28 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
             self.collapsed = ids
             self.rebuild()
 
+    def set_hide_empty(self, hide: bool) -> None:
+        """Leave out each character's body and gesture lanes while they hold nothing (the
+        header says how many), or show every lane."""
+        if hide != self.hide_empty:
+            self.hide_empty = hide
+            self.rebuild()
+
+    def _shown_changed(self, project: Project, tracks: Iterable[str]) -> bool:
+        """Whether a track among `tracks` was hidden as empty and now holds something, or the
+        other way round (the lanes are laid out again then)."""
+        if not self.hide_empty:
+            return False
+        shown = {lane.track_id for lane in self.lanes}
+        by_id = {t.id: t for t in project.tracks}
+        for track_id in tracks:
+            track = by_id.get(track_id)
+            if track is None or track.character_id in self.collapsed:
+                continue
+            if (track_id in shown) == empty_hideable(track):
+                return True
+        return False
+
     @property
     def show_waveforms(self) -> bool:
         """Whether speech clips show their synthesised audio's waveform behind the words."""
@@ -174,13 +214,30 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
             self._show_waveforms = show
             self.rebuild()
 
-    def rebuild(self) -> None:
-        """Lay the lanes out again and refresh every lane's clips (after any change)."""
+    def rebuild(self, change: Change | None = None) -> None:
+        """Lay the lanes out again and refresh the lanes' clips (after any change). With
+        `change`, or the changes the session announced since the last rebuild, only the lanes
+        it touched are refreshed: those of its tracks and of the clips whose times or
+        registration conflicts changed with it (docs/performance.md, "Timeline edits");
+        without, or when the lanes themselves changed, every lane."""
+        self._listen()
+        pending, self._pending = self._pending, None
+        if change is None:
+            change = pending
+        elif pending is not None:
+            change = change | pending
         project, schedule = self.session.project, self.session.schedule
-        lanes = layout_lanes(project, self.collapsed)
+        plan = None if change is None else self._touched(project, schedule, change)
+        if plan is None or self._shown_changed(project, plan.content):
+            lanes = layout_lanes(project, self.collapsed, schedule, self.hide_empty)
+        else:
+            lanes = relaid(self.lanes, project, schedule, set(plan.content))
         if lanes != self.lanes:
             self._make_lane_items(lanes)
-        self._refresh_contents(project, schedule)
+            plan = None  # every row may show another track now
+        self._refresh_contents(project, schedule, plan)
+        self._drawn = (project, schedule, self._show_waveforms)
+        self.marker_overlay.show_markers(project.markers)
 
     def _make_lane_items(self, lanes: list[Lane]) -> None:
         for item in self.items:
@@ -255,6 +312,9 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
             return
         super().wheelEvent(ev)
 
+    def _connect_markers(self, overlay: MarkerOverlay) -> None:
+        """Listen to the markers' gestures (the editing view turns them into edits)."""
+
     def _connect_lane(self, item: LaneItem) -> None:
         """Listen to a new lane's clicks (the editing view adds its drags)."""
         item.sigPressed.connect(self._on_pressed)
@@ -283,11 +343,78 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
                     audio[cid] = take
         return self._waveforms.update(audio)
 
-    def _refresh_contents(self, project: Project, schedule: Schedule) -> None:
-        self.conflicts = conflict_texts(project, self.session.library, schedule)
+    def rebuild_all(self) -> None:
+        """Refresh every lane from scratch: the conflicts swept again, every lane filled again
+        (what `rebuild` did after every change before it refreshed only what an edit touched;
+        benchmarks.timeline measures it as the baseline)."""
+        self._pending, self.conflicts = None, {}
+        self.rebuild()
+
+    def _listen(self) -> None:
+        """Hear of the session's changes (once), so that the next rebuild refreshes only what
+        they touched."""
+        if self._listening:
+            return
+        self._listening, self._track_of = True, {}
+        signal = getattr(self.session, "changed", None)
+        if signal is not None:
+            signal.connect(self._on_session_change)
+
+    def _on_session_change(self, change: Change) -> None:
+        self._pending = change if self._pending is None else self._pending | change
+
+    def _touched(self, project: Project, schedule: Schedule, change: Change) -> Refresh | None:
+        """The lanes `change` touched (the conflicts brought up to date), or None: refresh
+        them all (a change of structure, another project, collapsed characters, waveforms
+        switched on or off)."""
+        drawn, texts = self._drawn, self.conflicts
+        if (
+            change.structure
+            or drawn is None
+            or drawn[0] is not project
+            or drawn[2] != self._show_waveforms
+            or self.collapsed
+            or not isinstance(texts, LiveConflictTexts)
+            or texts.project is not project
+        ):
+            return None
+        library = self.session.library
+        plan = plan_refresh(drawn[1], schedule, change, texts, library, self._track_of)
+        if plan is not None:
+            self.conflicts = texts.renewed()
+        return plan
+
+    def _conflict_texts(self, project: Project, schedule: Schedule) -> None:
+        """Bring the conflicts up to date (kept from the last refresh where they can be)."""
+        texts = self.conflicts
+        if not isinstance(texts, LiveConflictTexts) or texts.project is not project:
+            texts = LiveConflictTexts(project, ConflictIndex())
+        texts.update(project, self.session.library, schedule)
+        self.conflicts = texts.renewed()
+
+    def _refresh_contents(
+        self, project: Project, schedule: Schedule, plan: Refresh | None = None
+    ) -> None:
+        """Every lane's content, the conflicts and the relations' links; with `plan`, just the
+        lanes it names (the conflicts are up to date already)."""
+        if plan is None:
+            self._conflict_texts(project, schedule)
+            self._track_of = {c.id: tid for t in project.tracks for tid in [t.id] for c in t.clips}
+        else:
+            for track in project.tracks:
+                if track.id in plan.content:
+                    self._track_of.update((c.id, track.id) for c in track.clips)
         waves = self.waveforms()
+        content = LaneContent()
         for item, lane in zip(self.items, self.lanes, strict=True):
-            if lane.track_id is not None:
+            if plan is not None and lane.track_id not in plan.content:
+                if lane.track_id in plan.repaint:
+                    item.conflicts = self.conflicts
+                    item.update()
+                continue
+            if lane.level > 0:
+                pass  # a stacked track's next row: its first row's content, another level
+            elif lane.track_id is not None:
                 track = project.track(lane.track_id)
                 content = lane_content(project, schedule, track, waves)
             elif lane.character_id in self.collapsed:
@@ -296,18 +423,39 @@ class TimelineCanvas(pg.GraphicsView):  # type: ignore[misc]
                 content = LaneContent()
             item.conflicts = self.conflicts
             item.selected = self.selection
-            item.set_content(content)
-        self.links.set_links(
-            [
-                (QPointF(*a), QPointF(*b), label)
-                for a, b, label in relation_links(project, schedule, self.lanes)
-            ]
-        )
+            item.set_content(row_content(content, lane))
+        self._link_relations(project, schedule, plan)
+
+    def _link_relations(self, project: Project, schedule: Schedule, plan: Refresh | None) -> None:
+        """The relations' links, drawn again only for the clips that moved (where it can)."""
+        if not hasattr(self, "_relation_links"):
+            self._relation_links = RelationLinks()
+        kept = self._relation_links
+        links = None
+        if plan is not None:
+            links = kept.update(project, schedule, self.lanes, plan.moved, self._track_of)
+            if links is not None and not plan.moved:
+                return  # nothing moved: the links drawn are the links
+        if links is None:
+            links = kept.full(project, schedule, self.lanes)
+        self.links.set_links([(QPointF(*a), QPointF(*b), label) for a, b, label in links])
 
     # -- zoom, playhead, selection ----------------------------------------------------
     def zoom_to_fit(self) -> None:
         duration = max(1.0, self.session.schedule.duration_s)
         self.view_box.setXRange(0.0, duration, padding=0.02)
+
+    def zoom_by(self, factor: float, around_s: float | None = None) -> None:
+        """Show `factor` times as much time (below 1: zoom in), keeping the time `around_s`
+        (default: the playhead) where it is on screen."""
+        (t0, t1), _ = self.view_box.viewRange()
+        at = self.playhead.value() if around_s is None else around_s
+        if not t0 <= at <= t1:
+            at = (t0 + t1) / 2  # a playhead off screen: zoom about the middle instead
+        factor = max(1e-3, factor)
+        width = max(1e-3, (t1 - t0) * factor)
+        left = at - (at - t0) * factor
+        self.view_box.setXRange(left, left + width, padding=0)
 
     def set_playhead(self, t_s: float) -> None:
         if abs(self.playhead.value() - t_s) > 1e-9:

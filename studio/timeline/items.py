@@ -8,6 +8,7 @@ the view turns a release into one command.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -50,6 +51,8 @@ KEY_DEAD_PX = 3.0
 """A key drag changes the time (or the weight) only once the pointer has gone this far across
 (or up or down), so that a drag in time does not nudge the weight and the other way round."""
 TEXT_MIN_PX = 28.0
+KEY_DOT_PX = 2.5
+"""The radius of a key's dot on its curve (less on a thin row)."""
 WAVE_MIN_PX = 3.0
 """A speech clip's block shows its waveform once it is this wide."""
 CONFLICT = QColor(220, 40, 40)
@@ -61,8 +64,8 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
 
     sigPressed = Signal(object, str, object)  # lane item, clip id, modifiers
     sigDragStarted = Signal(object, str, str)  # lane item, clip id, "move" | "start" | "end"
-    sigDragged = Signal(float)  # seconds from the press
-    sigDragFinished = Signal()
+    sigDragged = Signal(float, object)  # seconds from the press, keyboard modifiers
+    sigDragFinished = Signal(object)  # keyboard modifiers at the release
     sigEmptyClicked = Signal()
     sigBand = Signal(object, object, object, bool)  # press point, pointer, modifiers, finished
     sigKeyDragStarted = Signal(object, int)  # lane item, key index
@@ -137,23 +140,21 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         p.restore()
 
     def _paint_lane(self, p: QPainter, px: Pixels, exposed: QRectF) -> None:
-        """Everything the lane shows, in logical pixels (`p` with no transform but a shift)."""
+        """Everything the lane shows, in logical pixels (`p` with no transform but a shift),
+        kept within the lane's own row: a key's dot or a curve's name never reaches the next."""
         top = px.y(self.row + (1 - LANE_FILL) / 2)
         bottom = px.y(self.row + (1 + LANE_FILL) / 2)
         y0, h = min(top, bottom), abs(bottom - top)
+        row_top = min(px.y(self.row), px.y(self.row + 1))
+        band = QRectF(px.x(exposed.left()), row_top, exposed.width() * px.sx, abs(px.sy))
+        p.save()
+        p.setClipRect(band, Qt.ClipOperation.IntersectClip)
         if self.row % 2:
-            p.fillRect(
-                QRectF(
-                    px.x(exposed.left()),
-                    min(px.y(self.row), px.y(self.row + 1)),
-                    exposed.width() * px.sx,
-                    abs(px.sy),
-                ),
-                self.colours.band,
-            )
+            p.fillRect(band, self.colours.band)
         self._paint_spans(p, px, exposed.left(), exposed.right(), y0, h)
         if self.content.curves:
             self._paint_curves(p, px, exposed.left(), exposed.right())
+        p.restore()
 
     def _cached_image(
         self, p: QPainter, transform: QTransform, exposed: QRectF, px: Pixels
@@ -236,7 +237,8 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         if not len(wide_at):
             return
         text_pen = cosmetic_pen(colours.text)
-        text_h = 0.8 * QFontMetricsF(p.font()).height()  # a stacked row too thin for a name: none
+        metrics = QFontMetricsF(p.font())
+        text_h = 0.8 * metrics.height()  # a stacked row too thin for a name: none
         seen = (px.x(t0), px.x(t1))
         ratio = pixel_ratio(p) or 1.0
         for j in wide_at.tolist():
@@ -254,17 +256,20 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             elif rect.width() >= TEXT_MIN_PX and h >= text_h:
                 p.setPen(text_pen)
                 label = s.name if s.loops == 1 else f"{s.name} ×{s.loops}"
-                p.drawText(rect.adjusted(3, 0, -2, 0), Qt.AlignmentFlag.AlignVCenter, label)
+                inside = rect.adjusted(3, 0, -2, 0)
+                label = metrics.elidedText(label, Qt.TextElideMode.ElideRight, inside.width())
+                p.drawText(inside, Qt.AlignmentFlag.AlignVCenter, label)
 
     def _paint_loops(
         self, p: QPainter, s: ClipSpan, x0: float, x1: float, y0: float, h: float
     ) -> None:
-        step = (x1 - x0) / s.loops
+        # A start trim cut `cut_passes` off the first pass: the block shows loops - cut passes.
+        step = (x1 - x0) / max(s.loops - s.cut_passes, 1e-9)
         if step < 4.0:
             return
         p.setPen(cosmetic_pen(self.colours.edge, 1.0, Qt.PenStyle.DashLine))
         for k in range(1, s.loops):
-            x = x0 + k * step
+            x = x0 + (k - s.cut_passes) * step
             p.drawLine(QLineF(x, y0 + 2, x, y0 + h - 2))
 
     def _paint_words(
@@ -281,10 +286,12 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
                 p.drawText(QRectF(wa + 1, y0, room, h), Qt.AlignmentFlag.AlignVCenter, text)
 
     def weight_y(self, weight: float) -> float:
-        """The y (rows) at which a key of `weight` is drawn: 0 at the block's bottom, 1 at top."""
-        return self.row + (1 + LANE_FILL) / 2 - weight * LANE_FILL
+        """The y (rows) at which a key of `weight` is drawn: 0 at the block's bottom, 1 at its
+        top, both inside the lane's own row."""
+        return self.row + (1 + LANE_FILL) / 2 - min(1.0, max(0.0, weight)) * LANE_FILL
 
     def y_weight(self, y: float) -> float:
+        """The weight a key dragged to `y` (rows) takes: weight_y's inverse, within 0-1."""
         return min(1.0, max(0.0, (self.row + (1 + LANE_FILL) / 2 - y) / LANE_FILL))
 
     def _shown_curves(self) -> dict[str, list[tuple[float, float]]]:
@@ -301,24 +308,49 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
         return curves
 
     def _paint_curves(self, p: QPainter, px: Pixels, t0: float, t1: float) -> None:
-        base = self.row + (1 + LANE_FILL) / 2
+        """Each key curve as a line through its keys (a dot on each), named at its first key."""
+        dot_px = min(KEY_DOT_PX, abs(px.sy) / 6)
+        names: list[tuple[float, float, str, QColor]] = []
         for n, (name, points) in enumerate(sorted(self._shown_curves().items())):
-            path = QPainterPath()
-            for k, (t, w) in enumerate(points):
-                pt = QPointF(px.x(t), px.y(base - w * LANE_FILL))
-                if k == 0:
-                    path.moveTo(pt)
-                else:
-                    path.lineTo(pt)
+            at = [QPointF(px.x(t), px.y(self.weight_y(w))) for t, w in points]
+            path = QPainterPath(at[0])
+            for pt in at[1:]:
+                path.lineTo(pt)
             colour = CURVE_COLOURS[n % len(CURVE_COLOURS)]
             p.setPen(cosmetic_pen(colour, 1.5))
+            p.setBrush(Qt.BrushStyle.NoBrush)  # a curve is a line: never filled
             p.drawPath(path)
             p.setBrush(QBrush(colour))
-            for t, w in points:
+            for (t, _), pt in zip(points, at, strict=True):
                 if t0 <= t <= t1:
-                    p.drawEllipse(QPointF(px.x(t), px.y(base - w * LANE_FILL)), 2.5, 2.5)
-            first = points[0]
-            p.drawText(QPointF(px.x(first[0]) + 4, px.y(base - first[1] * LANE_FILL) - 2), name)
+                    p.drawEllipse(pt, dot_px, dot_px)
+            names.append((at[0].x() + 4, at[0].y(), name, colour))
+        self._paint_curve_names(p, px, names)
+
+    def _paint_curve_names(
+        self, p: QPainter, px: Pixels, names: list[tuple[float, float, str, QColor]]
+    ) -> None:
+        """Each curve's name (x, the y of its first key, name, colour) just above its first
+        key, within the row, left to right, each cut short (…) before the next one starts;
+        none on a row too thin for a line of text."""
+        metrics = QFontMetricsF(p.font())
+        text_h = metrics.height()
+        row_top, row_h = min(px.y(self.row), px.y(self.row + 1)), abs(px.sy)
+        if row_h < 0.8 * text_h:
+            return
+        names.sort(key=lambda item: (item[0], item[2]))
+        free_x = -math.inf  # where the last name drawn ends
+        for k, (x, y, name, colour) in enumerate(names):
+            left = max(x, free_x + 4)
+            right = names[k + 1][0] if k + 1 < len(names) else left + 1e4  # the last: all
+            shown = metrics.elidedText(name, Qt.TextElideMode.ElideRight, right - left - 2)
+            if not shown or shown == "…":
+                continue
+            top = min(max(y - 2 - text_h, row_top), row_top + row_h - text_h)
+            width = metrics.horizontalAdvance(shown)
+            p.setPen(cosmetic_pen(colour))
+            p.drawText(QRectF(left, top, width + 1, text_h), Qt.AlignmentFlag.AlignLeft, shown)
+            free_x = left + width
 
     # -- interaction (pyqtgraph events) ------------------------------------------------
     def span_at(
@@ -406,9 +438,11 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             if ev.isFinish():
                 self.sigKeyDragFinished.emit()
         elif mode == "clip":
-            self.sigDragged.emit(pos.x() - self._drag_start_x)
+            # The modifiers travel with the drag: Shift (loops), Alt (pace), Ctrl (no snapping).
+            mods = Qt.KeyboardModifier(ev.modifiers())
+            self.sigDragged.emit(pos.x() - self._drag_start_x, mods)
             if ev.isFinish():
-                self.sigDragFinished.emit()
+                self.sigDragFinished.emit(mods)
         if ev.isFinish():
             self._drag_mode = ""
 
@@ -427,4 +461,8 @@ class LaneItem(pg.GraphicsObject):  # type: ignore[misc]
             return
         self.setToolTip(self.conflicts.get(s.clip_id, "") or f"{s.name} ({s.clip_id})")
         edge = part in ("start", "end")
+        if edge and not self.is_header:
+            # A press here takes the edge, before the playhead line over it (the view's
+            # playhead gives way at clip edges).
+            ev.acceptDrags(Qt.MouseButton.LeftButton)
         self.setCursor(Qt.CursorShape.SizeHorCursor if edge else Qt.CursorShape.OpenHandCursor)

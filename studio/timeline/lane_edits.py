@@ -5,18 +5,20 @@ animations and music, paste — as commands, pure Python: the view pushes what t
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from studio.core.ids import next_id
 from studio.core.time import TimeExpr
 from studio.director.music import MusicPiece
-from studio.edit import Command, InsertClip, Macro, MoveKey, ResizeClip, SetClipField, SetKey
+from studio.edit import Command, InsertClip, Macro, MoveKey, ResizeClip, SetKey
+from studio.edit.clips import CONTENT_RANGES, MAX_LOOPS, TrimClip
 from studio.engine.library import MotionLibrary
 from studio.engine.registration import (
     channel_for,
     registration_row,
 )
 from studio.engine.temporal import solve_move
-from studio.model.content import ID_PREFIX, AnimationContent, MusicContent
+from studio.model.content import ID_PREFIX, AnimationContent, GestureContent, MusicContent
 from studio.model.kinds import TrackKind
 from studio.model.project import (
     Clip,
@@ -54,24 +56,132 @@ def key_drag_command(
     return Macro(f"Move key {index} of {track_id}", commands)
 
 
+MAX_SPEED = CONTENT_RANGES[(AnimationContent, "speed")][1]
+MIN_CLIP_S = 1e-3
+"""The shortest a trim or a pace drag leaves a clip."""
+
+
+def _has_in_point(clip: Clip) -> bool:
+    """Whether a start trim cuts into the clip's content (what the engine plays) or only
+    starts it later (a shot, a light cue, music: static, or played by others)."""
+    return isinstance(clip.content, AnimationContent | GestureContent)
+
+
 def trim_command(
-    project: Project, clip_id: str, part: str, delta_s: float, loops_mode: bool
+    project: Project,
+    clip_id: str,
+    part: str,
+    delta_s: float,
+    loops_mode: bool,
+    pace: bool = False,
 ) -> tuple[Command | None, str]:
-    """Dragging an edge by `delta_s`: trim one pass (ResizeClip), or with `loops_mode` (or a
-    clip that already loops) dragging the end changes the loop count."""
+    """Dragging edge `part` ("start" or "end") by `delta_s`, as video and animation editors
+    trim: the end cuts or extends the last pass (with `loops_mode`, or on a clip that loops, it
+    snaps to whole passes); the start cuts into the clip (its in-point moves, the passes after
+    it stay where they were) and back out to its first frame, no further; with `pace` the
+    content is played faster or slower to fill the new length. The command (None: refused)
+    and what to tell the user (why, when refused)."""
     clip = project.clip(clip_id)
     if clip.duration_s is None:
         return None, f"{clip.name} lasts as long as its words; it cannot be trimmed"
-    if part == "end" and (loops_mode or clip.loops > 1):
-        loops = max(1, round((clip.duration_s * clip.loops + delta_s) / clip.duration_s))
+    if pace:
+        return _pace_command(clip, clip.duration_s, part, delta_s)
+    if part == "end":
+        return _trim_end(clip, clip.duration_s, delta_s, loops_mode)
+    return _trim_start(clip, clip.duration_s, delta_s)
+
+
+def _trim_end(
+    clip: Clip, pass_s: float, delta_s: float, loops_mode: bool
+) -> tuple[Command | None, str]:
+    length_s = pass_s * clip.loops - clip.offset_s
+    if loops_mode or clip.loops > 1:
+        loops = max(1, min(MAX_LOOPS, round((length_s + delta_s + clip.offset_s) / pass_s)))
         if loops == clip.loops:
-            return None, ""
-        return SetClipField(clip_id, "loops", loops), f"{clip.name} now loops {loops} times"
-    sign = 1.0 if part == "end" else -1.0
-    per_pass = clip.duration_s + sign * delta_s / clip.loops
-    if per_pass <= 1e-3:
+            return None, (
+                f"{clip.name} keeps its {clip.loops} passes: a loop's end snaps to whole passes"
+                f" (drag it past half a pass, {pass_s / 2:.2f} s, to drop or add one)"
+            )
+        command = TrimClip(clip.id, 0.0, pass_s, loops, clip.offset_s)
+        return command, f"{clip.name} now loops {loops} times"
+    if length_s + delta_s < MIN_CLIP_S:
         return None, f"{clip.name} cannot be shorter than a millisecond"
-    return ResizeClip(clip_id, round(per_pass, 6), keep_end=part == "start"), ""
+    return TrimClip(
+        clip.id, 0.0, round(length_s + delta_s + clip.offset_s, 6), 1, clip.offset_s
+    ), ""
+
+
+def _trim_start(clip: Clip, pass_s: float, delta_s: float) -> tuple[Command | None, str]:
+    length_s = pass_s * clip.loops - clip.offset_s
+    if length_s - delta_s < MIN_CLIP_S:
+        return None, f"{clip.name} cannot be shorter than a millisecond"
+    if not _has_in_point(clip):
+        # Nothing to cut into: the clip starts later, each pass as much shorter.
+        per_pass = round(pass_s - delta_s / clip.loops, 6)
+        return ResizeClip(clip.id, per_pass, keep_end=True), ""
+    offset_s, note = clip.offset_s + delta_s, ""
+    if offset_s < 0.0:
+        if clip.offset_s <= 0.0:
+            more = "drag its end" if clip.loops > 1 else "Shift+drag its end"
+            return None, (
+                f"{clip.name} already starts at its first frame: its start cannot go earlier"
+                f" ({more} to add passes, or Alt+drag to slow it down)"
+            )
+        delta_s, offset_s = -clip.offset_s, 0.0
+        note = f"{clip.name} starts at its first frame: it cannot start earlier"
+    dropped = math.floor(offset_s / pass_s + 1e-9)  # whole passes cut from the front
+    offset_s = max(0.0, round(offset_s - dropped * pass_s, 6))
+    command = TrimClip(clip.id, round(delta_s, 6), pass_s, clip.loops - dropped, offset_s)
+    if not note and offset_s > 0.0:
+        speed = clip.content.speed if isinstance(clip.content, AnimationContent) else 1.0
+        note = f"{clip.name} now starts {offset_s * speed:.2f} s into its motion"
+    return command, note
+
+
+def _pace_command(
+    clip: Clip, pass_s: float, part: str, delta_s: float
+) -> tuple[Command | None, str]:
+    """Alt+drag on an edge: the clip keeps what it plays and plays it faster or slower, the
+    other edge staying where it is."""
+    content = clip.content
+    if not isinstance(content, AnimationContent):
+        return None, f"{clip.name} has no pace to change: only a body animation's can be"
+    length_s = pass_s * clip.loops - clip.offset_s
+    new_s = length_s + delta_s if part == "end" else length_s - delta_s
+    if new_s < MIN_CLIP_S:
+        return None, f"{clip.name} cannot be shorter than a millisecond"
+    scale = new_s / length_s
+    speed = round(content.speed / scale, 6)
+    if not 0.0 < speed <= MAX_SPEED:
+        return None, f"{clip.name} cannot play more than {MAX_SPEED:g} times its natural pace"
+    command = TrimClip(
+        clip.id,
+        0.0 if part == "end" else round(delta_s, 6),
+        round(pass_s * scale, 6),
+        clip.loops,
+        round(clip.offset_s * scale, 6),
+        speed,
+    )
+    return command, f"{clip.name} now plays at {speed * 100:.0f}% of its natural pace"
+
+
+def pass_boundaries(
+    project: Project, schedule: Schedule, clip_id: str, part: str, beyond: int = 0
+) -> list[float]:
+    """Where a clip's passes begin and end (project seconds), for a drag of edge `part`: for
+    the end, every boundary after the first pass and `beyond` more past the clip's end; for the
+    start, its first frame (when trimmed) and the boundaries inside it."""
+    clip, span = project.clip(clip_id), schedule.clip_ranges.get(clip_id)
+    if clip.duration_s is None or span is None:
+        return []
+    origin_s = span.start_s - clip.offset_s
+    if part == "end":
+        steps = range(1, clip.loops + beyond + 1)
+    elif _has_in_point(clip):
+        steps = range(0 if clip.offset_s > 0 else 1, clip.loops)
+    else:
+        return []
+    return [origin_s + k * clip.duration_s for k in steps]
 
 
 def move_command(

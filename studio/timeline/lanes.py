@@ -40,6 +40,11 @@ class Lane:
     track_id: str | None
     character_id: str | None
     kind: TrackKind | None
+    level: int = 0
+    """Which of its track's rows this is: a track whose clips overlap in time (the key, fill
+    and back lights) takes a row for each stacked level, so each reads at a lane's height."""
+    stack: int = 1
+    """How many rows the track takes (its stacked levels)."""
 
 
 @dataclass
@@ -52,6 +57,8 @@ class ClipSpan:
     words: list[tuple[str, float, float]] = field(default_factory=list)
     waveform: WaveformEnvelope | None = None
     """A speech clip's audio (its first sample at `start_s`), or None."""
+    cut_passes: float = 0.0
+    """How much of its first pass a start trim cut off (0 to 1): where the pass lines fall."""
 
 
 @dataclass(frozen=True)
@@ -92,10 +99,10 @@ class LaneContent:
 
     def set_spans(self, spans: Iterable[ClipSpan]) -> None:
         self.spans = sorted(spans, key=lambda s: s.start_s)
-        self.level_arr, self.levels = _stack(self.spans)
         self.starts = [s.start_s for s in self.spans]
         self.start_arr = np.array(self.starts, dtype=np.float64)
         self.end_arr = np.array([s.end_s for s in self.spans], dtype=np.float64)
+        self.level_arr, self.levels = stack_levels(self.start_arr, self.end_arr)
         self.max_end = np.maximum.accumulate(self.end_arr).tolist() if self.spans else []
         self.fancy = np.array(
             [s.loops > 1 or bool(s.words) or s.waveform is not None for s in self.spans],
@@ -124,18 +131,17 @@ MAX_LEVELS = 3
 """Overlapping clips stack at most this many rows high in one lane (then they share rows)."""
 
 
-def _stack(spans: list[ClipSpan]) -> tuple[np.ndarray, int]:
-    """Each span's row (sorted by start: the first row free when it starts), and the rows used."""
-    levels = np.zeros(len(spans), dtype=np.int64)
-    if len(spans) < 2:
+def stack_levels(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, int]:
+    """Each clip's row (the clips sorted by start: the first row free when it starts, at most
+    MAX_LEVELS rows, then the one that frees first), and the rows used."""
+    levels = np.zeros(len(starts), dtype=np.int64)
+    if len(starts) < 2:
         return levels, 1
-    ends = np.array([s.end_s for s in spans])
-    starts = np.array([s.start_s for s in spans])
     if not (starts[1:] < np.maximum.accumulate(ends)[:-1] - 1e-9).any():
         return levels, 1  # nothing overlaps: one row (the common case, without a Python loop)
     row_ends: list[float] = []
-    for i, s in enumerate(spans):
-        free = [r for r, end in enumerate(row_ends) if end <= s.start_s + 1e-9]
+    for i, (start, end) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+        free = [r for r, row_end in enumerate(row_ends) if row_end <= start + 1e-9]
         if free:
             row = free[0]
         elif len(row_ends) < MAX_LEVELS:
@@ -143,9 +149,45 @@ def _stack(spans: list[ClipSpan]) -> tuple[np.ndarray, int]:
             row = len(row_ends) - 1
         else:
             row = min(range(len(row_ends)), key=row_ends.__getitem__)
-        row_ends[row] = max(row_ends[row], s.end_s)
+        row_ends[row] = max(row_ends[row], end)
         levels[i] = row
     return levels, len(row_ends)
+
+
+def _sorted_times(schedule: Schedule, track: Track) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """`track`'s scheduled clips sorted by start (ties in the track's order, as
+    LaneContent.set_spans sorts them): their ids, starts and ends."""
+    ranges = schedule.clip_ranges
+    timed = [(c.id, ranges[c.id]) for c in track.clips if c.id in ranges]
+    starts = np.fromiter((r.start_s for _, r in timed), np.float64, len(timed))
+    ends = np.fromiter((r.end_s for _, r in timed), np.float64, len(timed))
+    order = np.argsort(starts, kind="stable")
+    return [timed[i][0] for i in order.tolist()], starts[order], ends[order]
+
+
+def track_levels(schedule: Schedule, track: Track) -> dict[str, int]:
+    """Each scheduled clip of `track` -> the stacked row its lane draws it on."""
+    ids, starts, ends = _sorted_times(schedule, track)
+    levels, _ = stack_levels(starts, ends)
+    return dict(zip(ids, levels.tolist(), strict=True))
+
+
+def track_stack(schedule: Schedule, track: Track) -> int:
+    """How many stacked rows `track`'s clips take (1 where none overlap): as many as overlap
+    at once, at most MAX_LEVELS (what stack_levels' first free row comes to, without its
+    loop)."""
+    if len(track.clips) < 2:
+        return 1
+    ranges = schedule.clip_ranges
+    timed = [ranges[c.id] for c in track.clips if c.id in ranges]
+    starts = np.fromiter((r.start_s for r in timed), np.float64, len(timed))
+    ends = np.fromiter((r.end_s for r in timed), np.float64, len(timed))
+    # A clip's row is free again for one starting within 1e-9 s of its end.
+    times = np.concatenate([ends - 1e-9, starts])
+    steps = np.concatenate([np.full(len(ends), -1), np.ones(len(starts), np.int64)])
+    order = np.lexsort((steps, times))  # by time, and an end before a start at the same time
+    depth = int(np.cumsum(steps[order]).max(initial=1))
+    return max(1, min(MAX_LEVELS, depth))
 
 
 def character_name(project: Project, character_id: str) -> str:
@@ -161,19 +203,70 @@ def track_name(track: Track) -> str:
     return track.kind.value
 
 
-def layout_lanes(project: Project, collapsed: frozenset[str] = frozenset()) -> list[Lane]:
+HIDEABLE = (TrackKind.BODY, TrackKind.GESTURE)
+"""The tracks View ▸ Show Empty Lanes hides while they hold nothing (an animation dropped on a
+character's header, or on any of its lanes, still goes to the channel its joints call for)."""
+
+
+def layout_lanes(
+    project: Project,
+    collapsed: frozenset[str] = frozenset(),
+    schedule: Schedule | None = None,
+    hide_empty: bool = False,
+) -> list[Lane]:
+    """The rows of the timeline: per character a header, then (unless collapsed) its tracks;
+    then the scene's. With `schedule`, a track whose clips overlap takes a row per stacked
+    level (the first one named), so that its clips read at a lane's height. With `hide_empty`,
+    a character's body and gesture tracks that hold no clip and no key are left out, and its
+    header says how many ("▾ Mary · 7 empty")."""
     lanes: list[Lane] = []
     for character in project.characters:
-        lanes.append(Lane(f"▾ {character.name}", None, character.id, None))
+        tracks = project.tracks_of(character.id)
+        shown = [t for t in tracks if not (hide_empty and empty_hideable(t))]
+        hidden = f" · {len(tracks) - len(shown)} empty" if len(shown) < len(tracks) else ""
+        lanes.append(Lane(f"▾ {character.name}{hidden}", None, character.id, None))
         if character.id in collapsed:
             lanes[-1] = Lane(f"▸ {character.name}", None, character.id, None)
             continue
-        for track in project.tracks_of(character.id):
-            lanes.append(Lane(f"    {track_name(track)}", track.id, character.id, track.kind))
+        for track in shown:
+            lanes += _track_rows(f"    {track_name(track)}", track, character.id, schedule)
     for track in project.tracks:
         if track.kind.is_scene:
-            lanes.append(Lane(track.kind.value, track.id, None, track.kind))
+            lanes += _track_rows(track.kind.value, track, None, schedule)
     return lanes
+
+
+def empty_hideable(track: Track) -> bool:
+    """A body or gesture track with nothing on it (what hide_empty leaves out)."""
+    return track.kind in HIDEABLE and not track.clips and not track.keys
+
+
+def _track_rows(
+    label: str, track: Track, character_id: str | None, schedule: Schedule | None
+) -> list[Lane]:
+    stack = track_stack(schedule, track) if schedule is not None else 1
+    return [
+        Lane(label if level == 0 else "", track.id, character_id, track.kind, level, stack)
+        for level in range(stack)
+    ]
+
+
+def row_content(content: LaneContent, lane: Lane) -> LaneContent:
+    """What row `lane` of its track shows of the track's `content`: all of it on a track of one
+    row; else the clips stacked on its level, as one row (and the keys on the first)."""
+    if lane.stack <= 1:
+        return content
+    row = LaneContent()
+    row.set_spans(
+        s
+        for s, level in zip(content.spans, content.level_arr.tolist(), strict=True)
+        if level == lane.level
+    )
+    # More clips overlap than there are rows: they share this one, drawn over each other.
+    row.level_arr, row.levels = np.zeros(len(row.spans), dtype=np.int64), 1
+    if lane.level == 0:
+        row.curves, row.keys = content.curves, content.keys
+    return row
 
 
 def lane_content(
@@ -193,8 +286,11 @@ def lane_content(
             continue
         timed = all_words.get(clip.id)
         words = [(w.text, w.start_s, w.end_s) for w in timed] if timed else []
+        cut = clip.offset_s / clip.duration_s if clip.offset_s and clip.duration_s else 0.0
         spans.append(
-            ClipSpan(clip.id, clip.name, r.start_s, r.end_s, clip.loops, words, waves.get(clip.id))
+            ClipSpan(
+                clip.id, clip.name, r.start_s, r.end_s, clip.loops, words, waves.get(clip.id), cut
+            )
         )
     content.set_spans(spans)
     for i, key in enumerate(track.keys):
@@ -275,8 +371,18 @@ def relation_links(
     block (seconds, lane row) to the other's, with the relation's name."""
     if not project.relations:
         return []
-    rows = {lane.track_id: i for i, lane in enumerate(lanes) if lane.track_id}
-    row_of = {c.id: rows[t.id] for t, c in project.clips() if t.id in rows}
+    rows: dict[tuple[str, int], int] = {}
+    for i, lane in enumerate(lanes):
+        if lane.track_id:
+            rows.setdefault((lane.track_id, lane.level), i)
+    level_of: dict[str, int] = {}  # a clip on a stacked track: the row it is drawn on
+    for track in {lane.track_id for lane in lanes if lane.stack > 1}:
+        level_of.update(track_levels(schedule, project.track(track or "")))
+    row_of = {
+        c.id: rows.get((t.id, level_of.get(c.id, 0)), rows[(t.id, 0)])
+        for t, c in project.clips()
+        if (t.id, 0) in rows
+    }
     links = []
     for r in project.relations:
         ra, rb = schedule.clip_ranges.get(r.a), schedule.clip_ranges.get(r.b)

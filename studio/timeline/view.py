@@ -1,10 +1,12 @@
 """The timeline widget: the canvas (canvas.py: lanes, ruler, playhead, zoom and pan) and the
-gestures that become edits (drag to move or trim, Delete, copy and paste, drop an animation
-from the library).
+gestures that become edits (drag to move or trim, Delete, copy and paste); what is dropped on
+the lanes is drops.py's, the timeline's keys and markers timeline_keys.py's.
 
 The view only reads the project. A drag is live on screen (a ghost item) and becomes ONE command
-on release: `solve_move` for a move (so related clips follow), ResizeClip for an edge, loops for
-Shift+end edge. The view hands every command to its `push` callable (the session's).
+on release: `solve_move` for a move (so related clips follow), a trim for an edge (lane_edits:
+the start cuts into the clip, a loop's end keeps whole passes, Alt: the pace; edge_drag.py draws
+the pass ticks and lets the playhead give way at edges). The view hands every command to its
+`push` callable (the session's).
 
 Shift+drag on empty space draws a rubber band (`band`, in view coordinates) and selects the
 clips whose blocks it touches (Ctrl+Shift: adds them to the selection). On a viseme or
@@ -17,41 +19,34 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 from typing import Any
 
-from PySide6.QtCore import QMimeData, QPoint, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QContextMenuEvent,
-    QDragEnterEvent,
-    QDragMoveEvent,
-    QDropEvent,
     QKeyEvent,
 )
 from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
-from studio.edit import Command, InsertClip, Macro, RemoveClip
-from studio.model.content import SpeechContent
-from studio.model.kinds import TrackKind
+from studio.edit import Command, Macro, RemoveClip
+from studio.model.content import AnimationContent, GestureContent, SpeechContent
 from studio.model.project import Clip
-from studio.timeline.canvas import EditTarget, TimelineCanvas
+from studio.timeline.canvas import EditTarget
+from studio.timeline.drops import ANIMATION_MIME, MUSIC_MIME
+from studio.timeline.edge_drag import PassTicks, yield_at_edges
 from studio.timeline.items import LaneItem
 from studio.timeline.lane_edits import (
-    drop_command,
-    drop_music_command,
     key_drag_command,
     move_command,
+    pass_boundaries,
     paste_command,
     trim_command,
 )
+from studio.timeline.lanes import track_levels
+from studio.timeline.timeline_keys import ZOOM_STEP, TimelineKeys
 
-__all__ = ["ANIMATION_MIME", "MUSIC_MIME", "EditTarget", "TimelineView"]
+__all__ = ["ANIMATION_MIME", "MUSIC_MIME", "ZOOM_STEP", "EditTarget", "TimelineView"]
 
-AUDIO_SUFFIXES = (".wav", ".flac", ".ogg")
-"""Recorded lines a speech lane takes (studio voice aligns them)."""
-ANIMATION_MIME = "application/x-studio-animation"
-MUSIC_MIME = "application/x-studio-music"
-MOTION_SUFFIXES = (".bvh", ".wrl", ".x3d", ".gz")
 SNAP_PX = 6.0
 
 
@@ -61,6 +56,10 @@ class _Drag:
     part: str
     delta_s: float = 0.0
     snaps: list[float] = dataclasses.field(default_factory=list)
+    raw_s: float = 0.0  # where the pointer has gone, before snapping
+    mods: Qt.KeyboardModifier | None = None  # as the last move had them
+    ticks: list[float] = dataclasses.field(default_factory=list)  # the clip's pass boundaries
+    floor_s: float | None = None  # the earliest a cut start can go: the content's first frame
 
 
 @dataclasses.dataclass
@@ -74,12 +73,10 @@ class _KeyDrag:
     new_weight: float | None = None  # None: unchanged
 
 
-class TimelineView(TimelineCanvas):
-    """The multi-track timeline of a session's project, with its editing gestures."""
+class TimelineView(TimelineKeys):
+    """The multi-track timeline of a session's project, with its editing gestures (its drops:
+    drops.py; its keys and markers: timeline_keys.py)."""
 
-    message = Signal(str)  # for the status bar
-    filesDropped = Signal(object)  # list[Path]
-    voiceDropped = Signal(str, object, float)  # character id, recorded take (Path), time (s)
     lipsyncRequested = Signal(object)  # list of speech clip ids (a clip's context menu)
 
     def __init__(self, session: EditTarget, parent: QWidget | None = None) -> None:
@@ -89,6 +86,7 @@ class TimelineView(TimelineCanvas):
         super().__init__(session, parent)
         self.setObjectName("timelineView")
         self.setAcceptDrops(True)
+        self._guard_playhead()
 
     def _connect_lane(self, item: LaneItem) -> None:
         super()._connect_lane(item)
@@ -104,6 +102,23 @@ class TimelineView(TimelineCanvas):
     def _on_drag_started(self, item: LaneItem, clip_id: str, part: str) -> None:
         self.start_drag(clip_id, part)
 
+    def _guard_playhead(self) -> None:
+        """A press within EDGE_PX of a clip's edge takes the edge even where the playhead
+        stands (its line is drawn over the lanes and would take it first)."""
+        yield_at_edges(self.playhead, self.edge_at)
+        self._ticks = PassTicks(self.palette().highlight().color(), lambda: self._drag is not None)
+        self.plot.addItem(self._ticks, ignoreBounds=True)
+
+    def edge_at(self, scene_pos: QPointF) -> tuple[str, str] | None:
+        """(clip id, "start" | "end") of the clip edge under `scene_pos`, or None."""
+        point = self.view_box.mapSceneToView(scene_pos)
+        row = math.floor(point.y())
+        if not 0 <= row < len(self.items) or self.items[row].is_header:
+            return None
+        pixel_s = self.view_box.viewPixelSize()[0] or 1e-3
+        span, part = self.items[row].span_at(point.x(), pixel_s, point.y())
+        return (span.clip_id, part) if span is not None and part in ("start", "end") else None
+
     def start_drag(self, clip_id: str, part: str = "move") -> None:
         if clip_id not in self.selection:
             self.select([clip_id])
@@ -116,22 +131,48 @@ class TimelineView(TimelineCanvas):
             for t in (s.start_s, s.end_s, *(w[1] for w in s.words))
         )
         self._drag = _Drag(ids, part, 0.0, [*snaps, self.playhead.value()])
+        if part in ("start", "end"):
+            self._drag.ticks = self._pass_boundaries(clip_id, part)
+            if part == "start":
+                self._drag.snaps += self._drag.ticks  # a start snaps to whole passes too
+                self._drag.floor_s = self._first_frame_s(clip_id)
         self._drag.snaps.sort()
 
-    def update_drag(self, delta_s: float) -> None:
-        """Show the dragged clips `delta_s` seconds from where they were (snapped)."""
+    def _pass_boundaries(self, clip_id: str, part: str) -> list[float]:
+        """The clip's pass boundaries a drag of edge `part` shows and snaps to, as far as the
+        view reaches (ends: some passes beyond it, to grow the loop into)."""
+        project, schedule = self.session.project, self.session.schedule
+        clip, span = project.clip(clip_id), schedule.clip_ranges.get(clip_id)
+        if clip.duration_s is None or span is None:
+            return []
+        right_s = float(self.view_box.viewRange()[0][1])
+        beyond = min(1000, max(2, math.ceil((right_s - span.end_s) / clip.duration_s) + 2))
+        return pass_boundaries(project, schedule, clip_id, part, beyond)
+
+    def _first_frame_s(self, clip_id: str) -> float | None:
+        """Where the clip would start uncut (None: it has no in-point to cut into)."""
+        clip, span = (
+            self.session.project.clip(clip_id),
+            self.session.schedule.clip_ranges.get(clip_id),
+        )
+        if span is None or not isinstance(clip.content, AnimationContent | GestureContent):
+            return None
+        return span.start_s - clip.offset_s
+
+    def update_drag(self, delta_s: float, modifiers: Qt.KeyboardModifier | None = None) -> None:
+        """Show the dragged clips `delta_s` seconds from where they were (snapped), with the
+        keyboard `modifiers` of the move (default: as the keyboard has them now)."""
         drag = self._drag
         if drag is None:
             return
+        drag.mods = QApplication.keyboardModifiers() if modifiers is None else modifiers
+        drag.raw_s = float(delta_s)
         drag.delta_s = self._snapped(drag, delta_s)
-        schedule, rows = (
-            self.session.schedule,
-            {lane.track_id: i for i, lane in enumerate(self.lanes)},
-        )
+        schedule = self.session.schedule
         rects = []
         for cid in drag.clip_ids:
             r = schedule.clip_ranges.get(cid)
-            row = rows.get(self.session.project.find_clip(cid)[0].id)
+            row = self._row_of(cid)
             if r is None or row is None:
                 continue
             a, b = r.start_s, r.end_s
@@ -139,18 +180,71 @@ class TimelineView(TimelineCanvas):
                 a, b = a + drag.delta_s, b + drag.delta_s
             elif drag.part == "start":
                 a = min(a + drag.delta_s, b - 1e-3)
+                if drag.floor_s is not None and not self._pace(drag):
+                    a = max(a, drag.floor_s)  # a cut start goes back to the first frame, no more
             else:
                 b = max(b + drag.delta_s, a + 1e-3)
             rects.append(QRectF(a, row + 0.1, b - a, 0.8))
         self.ghost.set_rects(rects)
+        self._show_ticks(drag, rects[0] if rects else None)
+
+    def _row_of(self, clip_id: str) -> int | None:
+        """The row `clip_id`'s block is drawn on: its track's row for its stacked level."""
+        track = self.session.project.find_clip(clip_id)[0]
+        level = track_levels(self.session.schedule, track).get(clip_id, 0)
+        rows = [i for i, lane in enumerate(self.lanes) if lane.track_id == track.id]
+        return next((i for i in rows if self.lanes[i].level == level), rows[0] if rows else None)
+
+    @staticmethod
+    def _pace(drag: _Drag) -> bool:
+        """Alt+drag on an edge changes the pace instead of cutting."""
+        mods = drag.mods or Qt.KeyboardModifier.NoModifier
+        return drag.part != "move" and bool(mods & Qt.KeyboardModifier.AltModifier)
+
+    def _loop_end(self, drag: _Drag) -> bool:
+        """Whether this is a drag of a loop's end (a looping clip's, or any with Shift): it
+        keeps whole passes, snapping to their boundaries."""
+        if drag.part != "end" or self._pace(drag):
+            return False
+        mods = drag.mods or Qt.KeyboardModifier.NoModifier
+        clip = self.session.project.clip(drag.clip_ids[0])
+        return clip.loops > 1 or bool(mods & Qt.KeyboardModifier.ShiftModifier)
+
+    @property
+    def pass_ticks(self) -> list[float]:
+        """The pass boundaries (project seconds) the ghost of the drag now shows; [] if none."""
+        live = self._drag is not None and self._ticks.isVisible()
+        return list(self._ticks.times_s) if live else []
+
+    def _show_ticks(self, drag: _Drag | None, ghost: QRectF | None) -> None:
+        """Ticks on the ghost where the dragged clip's passes end: edge drags of a clip that
+        loops (or of any end with Shift), not a pace drag; hidden otherwise."""
+        looping = drag is not None and (
+            self._loop_end(drag)
+            or (drag.part == "start" and not self._pace(drag) and len(drag.ticks) > 1)
+        )
+        if drag is None or ghost is None or not looping:
+            self._ticks.hide_ticks()
+        else:
+            self._ticks.show_on(ghost, drag.ticks)
 
     def _snapped(self, drag: _Drag, delta_s: float) -> float:
-        if not drag.snaps or QApplication.keyboardModifiers() & Qt.KeyboardModifier.AltModifier:
-            return delta_s
+        """`delta_s` snapped: a loop's end to the nearest pass boundary (whole passes always);
+        other edges and moves to clip edges, words, the playhead and (a start) pass boundaries
+        within SNAP_PX pixels, unless Ctrl is held."""
         import bisect
 
-        tolerance = SNAP_PX * (self.view_box.viewPixelSize()[0] or 0.0)
         r = self.session.schedule.clip_ranges.get(drag.clip_ids[0])
+        if r is not None and self._loop_end(drag):
+            clip = self.session.project.clip(drag.clip_ids[0])
+            assert clip.duration_s is not None  # a loop lasts a whole number of passes
+            origin_s = r.start_s - clip.offset_s  # where its first pass would begin, uncut
+            passes = max(1, round((r.end_s + delta_s - origin_s) / clip.duration_s))
+            return origin_s + passes * clip.duration_s - r.end_s
+        mods = drag.mods or Qt.KeyboardModifier.NoModifier
+        if not drag.snaps or mods & Qt.KeyboardModifier.ControlModifier:
+            return delta_s
+        tolerance = SNAP_PX * (self.view_box.viewPixelSize()[0] or 0.0)
         if r is None or tolerance <= 0:
             return delta_s
         edges = {"move": (r.start_s, r.end_s), "start": (r.start_s,), "end": (r.end_s,)}[drag.part]
@@ -164,25 +258,42 @@ class TimelineView(TimelineCanvas):
         return best
 
     def finish_drag(self, modifiers: Qt.KeyboardModifier | None = None) -> bool:
-        """Turn the drag into one command and push it; False if nothing changed or refused."""
+        """Turn the drag into one command and push it (the keyboard `modifiers` of the release;
+        default: those of the last move); False if nothing changed or refused, and then the
+        reason is in `message`."""
         drag, self._drag = self._drag, None
         self.ghost.set_rects([])
-        if drag is None or abs(drag.delta_s) < 1e-9:
+        self._show_ticks(None, None)
+        if drag is None:
             return False
-        mods = QApplication.keyboardModifiers() if modifiers is None else modifiers
-        command = self._drag_command(drag, bool(mods & Qt.KeyboardModifier.ShiftModifier))
+        if modifiers is not None or drag.mods is None:
+            drag.mods = QApplication.keyboardModifiers() if modifiers is None else modifiers
+            drag.delta_s = self._snapped(drag, drag.raw_s) if drag.raw_s else drag.delta_s
+        if abs(drag.delta_s) < 1e-9 and abs(drag.raw_s) < 1e-9:
+            return False  # a press without a move: no trim was asked for
+        command = self._drag_command(drag, drag.mods)
         if command is None:
             return False
-        return self.session.push(command)
+        if self.session.push(command):
+            return True
+        if drag.part != "move":  # what the edit refused, as the status bar says it
+            why = getattr(self.session, "last_error", "") or "the trim was refused"
+            self.message.emit(f"{drag.clip_ids[0]}: {why}")
+        return False
 
-    def _drag_command(self, drag: _Drag, shift: bool) -> Command | None:
+    def _drag_command(self, drag: _Drag, mods: Qt.KeyboardModifier) -> Command | None:
         project = self.session.project
         if drag.part == "move":
+            if abs(drag.delta_s) < 1e-9:
+                return None
             command, problems = move_command(project, drag.clip_ids, drag.delta_s)
             for problem in problems:
                 self.message.emit(problem)
             return command
-        command, why = trim_command(project, drag.clip_ids[0], drag.part, drag.delta_s, shift)
+        shift = bool(mods & Qt.KeyboardModifier.ShiftModifier)
+        command, why = trim_command(
+            project, drag.clip_ids[0], drag.part, drag.delta_s, shift, self._pace(drag)
+        )
         if why:
             self.message.emit(why)
         return command
@@ -269,7 +380,7 @@ class TimelineView(TimelineCanvas):
         elif key == Qt.Key.Key_Escape and self._key_drag is not None:
             drag, self._key_drag = self._key_drag, None
             self._end_key_preview(drag)
-        else:
+        elif not self.timeline_key(key, mods):
             super().keyPressEvent(ev)
 
     def delete_selection(self) -> bool:
@@ -319,100 +430,3 @@ class TimelineView(TimelineCanvas):
         pixel_s = self.view_box.viewPixelSize()[0] or 1e-3
         span, _part = self.items[row].span_at(point.x(), pixel_s, point.y())
         return span.clip_id if span is not None else None
-
-    # -- dropping animations and files ------------------------------------------------
-    def drop_animation(self, name: str, lane: int, time_s: float) -> str | None:
-        """Insert library animation `name` for the character of `lane` at `time_s` (project
-        seconds) on the body channel its joints call for. The new clip's id, or None (refused,
-        with the reason in `message`)."""
-        command, why = self.drop_command(name, lane, time_s)
-        if command is None:
-            self.message.emit(why)
-            return None
-        if not self.session.push(command):
-            return None
-        self.message.emit(why)
-        return command.clip.id
-
-    def drop_command(self, name: str, lane: int, time_s: float) -> tuple[InsertClip | None, str]:
-        target = self.lanes[lane] if 0 <= lane < len(self.lanes) else None
-        session = self.session
-        return drop_command(
-            session.project, session.schedule, session.library, target, name, time_s
-        )
-
-    def drop_music(self, name: str, lane: int, time_s: float) -> str | None:
-        """Put the music library's piece `name` on the music lane at `time_s`; the new clip's
-        id, or None (refused, with the reason in `message`)."""
-        from studio.director.music import MusicLibrary
-
-        target = self.lanes[lane] if 0 <= lane < len(self.lanes) else None
-        try:
-            piece = MusicLibrary.builtin().piece(name)
-        except (KeyError, OSError, ValueError) as e:
-            self.message.emit(f"There is no music '{name}' in the library ({e})")
-            return None
-        s = self.session
-        command, why = drop_music_command(s.project, s.schedule, target, piece, time_s)
-        if command is None:
-            self.message.emit(why)
-            return None
-        if not s.push(command):  # the session says why
-            return None
-        self.message.emit(why)
-        return command.clip.id
-
-    def _drop_place(self, pos: QPointF) -> tuple[int, float]:
-        point = self.view_box.mapSceneToView(self.mapToScene(pos.toPoint()))
-        return math.floor(point.y()), float(point.x())
-
-    @staticmethod
-    def _accepts(mime: QMimeData) -> bool:
-        if mime.hasFormat(ANIMATION_MIME) or mime.hasFormat(MUSIC_MIME):
-            return True
-        suffixes = (*MOTION_SUFFIXES, *AUDIO_SUFFIXES)
-        return any(u.toLocalFile().lower().endswith(suffixes) for u in mime.urls())
-
-    def drop_voice(self, take: Path, lane: int, time_s: float) -> bool:
-        """A recorded line dropped on a speech lane: asks for it to be aligned there (the
-        window runs it in the background); refused, with the reason, on any other lane."""
-        target = self.lanes[lane] if 0 <= lane < len(self.lanes) else None
-        if target is None or target.kind is not TrackKind.SPEECH or target.character_id is None:
-            self.message.emit(f"Drop {take.name} on a character's speech lane")
-            return False
-        self.voiceDropped.emit(target.character_id, take, max(0.0, time_s))
-        return True
-
-    def dragEnterEvent(self, ev: QDragEnterEvent) -> None:
-        if self._accepts(ev.mimeData()):
-            ev.acceptProposedAction()
-        else:
-            ev.ignore()
-
-    def dragMoveEvent(self, ev: QDragMoveEvent) -> None:
-        if self._accepts(ev.mimeData()):
-            ev.acceptProposedAction()
-        else:
-            ev.ignore()
-
-    def dropEvent(self, ev: QDropEvent) -> None:
-        mime = ev.mimeData()
-        lane, t = self._drop_place(ev.position())
-        if mime.hasFormat(ANIMATION_MIME):
-            name = bytes(mime.data(ANIMATION_MIME).data()).decode("utf-8")
-            ok = self.drop_animation(name, lane, t) is not None
-        elif mime.hasFormat(MUSIC_MIME):
-            name = bytes(mime.data(MUSIC_MIME).data()).decode("utf-8")
-            ok = self.drop_music(name, lane, t) is not None
-        else:
-            files = [Path(u.toLocalFile()) for u in mime.urls()]
-            takes = [p for p in files if p.name.lower().endswith(AUDIO_SUFFIXES)]
-            paths = [p for p in files if p.name.lower().endswith(MOTION_SUFFIXES)]
-            ok = all([self.drop_voice(take, lane, t) for take in takes[:1]])
-            if paths:
-                self.filesDropped.emit(paths)
-            ok = ok and bool(takes or paths)
-        if ok:
-            ev.acceptProposedAction()
-        else:
-            ev.ignore()

@@ -48,3 +48,15 @@ def remember_recent(stored: QSettings, path: Path) -> None:
     name = str(path.resolve())
     recent = [name] + [p for p in recent_files(stored) if p != name]
     stored.setValue("recent", recent[:RECENT_MAX])
+
+
+LAYOUT_KEYS = ("window/geometry", "window/state")
+"""Where the window's size and position and its docks' arrangement are kept between runs."""
+
+
+def forget_layout(stored: QSettings) -> None:
+    """Drop the kept window layout: the next start (as View ▸ Reset Layout now) arranges the
+    docks for the screen."""
+    for key in LAYOUT_KEYS:
+        stored.remove(key)
+    stored.sync()

@@ -18,6 +18,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QLineEdit,
+    QScrollArea,
     QSizePolicy,
     QVBoxLayout,
     QWidget,
@@ -29,6 +30,8 @@ from studio.ui.session import Session
 from studio.ui.spoken_jobs import SpokenJobs
 
 AFTER_THE_END, AT_THE_PLAYHEAD = "after the end", "at the playhead"
+RESULT_LINES = 3
+"""How many lines of what was understood show before the result scrolls."""
 
 Compose = Callable[..., Any]
 
@@ -103,10 +106,12 @@ class ComposerBox(QWidget):
         layout.setContentsMargins(4, 2, 4, 2)
         layout.setSpacing(2)
         layout.addLayout(row)
-        layout.addWidget(self.understood)
-        layout.addWidget(self.problems)
-        # Only as tall as what it shows: the spare height is the preview's and the timeline's.
+        self.results = _results(self, self.understood, self.problems)
+        layout.addWidget(self.results)
+        # Only as tall as what it shows: the spare height is the preview's and the timeline's;
+        # a long result scrolls instead of growing the window past the screen.
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Maximum)
+        self._row = row
         self.line.returnPressed.connect(lambda: self.submit(self.line.text()))
         self.jobs.composed.connect(self._on_composed)
         self.jobs.failed.connect(self._on_failed)
@@ -115,6 +120,23 @@ class ComposerBox(QWidget):
         if self.compose is None:
             self.understood.setText(why)
             self.line.setEnabled(False)
+        self.fit_results()
+
+    def fit_results(self) -> None:
+        """Show the result as tall as its text, up to RESULT_LINES lines (then it scrolls);
+        hide it while there is none."""
+        shown = bool(self.understood.text() or self.problems.text())
+        self.results.setVisible(shown)
+        inner = self.results.widget()
+        assert inner is not None  # set by _results
+        width = max(self.results.viewport().width(), self.width() - 12, 200)
+        content_h = inner.heightForWidth(width) if inner.hasHeightForWidth() else -1
+        content_h = content_h if content_h > 0 else inner.sizeHint().height()
+        most_h = RESULT_LINES * self.fontMetrics().lineSpacing()
+        results_h = min(most_h, content_h)
+        self.results.setFixedHeight(results_h)
+        # No taller than that: a window made taller gives the height to the other docks.
+        self.setMaximumHeight(self._row.sizeHint().height() + 4 + (results_h + 2 if shown else 0))
 
     def at_s(self) -> float | None:
         """Where the next composition starts (None: after the project's end)."""
@@ -136,10 +158,12 @@ class ComposerBox(QWidget):
         if job is not None:
             self.understood.setText(f"{job.title}…")
             self.problems.setText("")
+            self.fit_results()
         return job
 
     def _on_failed(self, why: str) -> None:
         self.problems.setText(why)
+        self.fit_results()
         self.composed.emit(False)
 
     def _on_composed(self, result: Any) -> None:
@@ -151,6 +175,7 @@ class ComposerBox(QWidget):
         added = {c.id for _, c in self.session.project.clips()} - self._before
         problems += self._overlaps(added)
         self.problems.setText(_lines(problems))
+        self.fit_results()
         changed = bool(added) or (bool(result.edit.children) and not self.session.last_error)
         if changed:
             self.line.clear()
@@ -178,6 +203,23 @@ def _label(parent: QWidget, name: str, tip: str) -> QLabel:
     label.setWordWrap(True)
     label.setToolTip(tip)
     return label
+
+
+def _results(parent: QWidget, *labels: QLabel) -> QScrollArea:
+    """What the last sentence gave, in a scroll area at most RESULT_LINES lines tall."""
+    inner = QWidget()
+    column = QVBoxLayout(inner)
+    column.setContentsMargins(0, 0, 0, 0)
+    column.setSpacing(2)
+    for label in labels:
+        column.addWidget(label)
+    area = QScrollArea(parent)
+    area.setObjectName("composerResults")
+    area.setWidget(inner)
+    area.setWidgetResizable(True)
+    area.setFrameShape(QScrollArea.Shape.NoFrame)
+    area.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    return area
 
 
 def _lines(items: Any) -> str:

@@ -1,8 +1,15 @@
 """File ▸ Export: which formats (VRML97 world, X3D, BML for another character engine, a MOHO
-lip-sync switch file), where, at what frame rate; the choices are kept between runs."""
+lip-sync switch file), where, at what frame rate; the choices are kept between runs.
+
+A path the files cannot be written to (empty, `/`, a folder, a file in a folder that does not
+exist) is said in the dialog and Export stays off; nothing is written. None of these formats
+takes a time range (each writes the whole project), so the in/out range (I, O) is not offered
+here: it bounds playback only.
+"""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from PySide6.QtCore import QSettings
@@ -27,6 +34,24 @@ from studio.pipeline.exports import BML_TARGETS, EXPORTERS, ExportRequest
 
 FORMATS = {e.name: (e.title, e.suffix, e.tip) for e in EXPORTERS}
 """Each export format's title, suffix and tip, by name, from the exporters' table."""
+
+
+def path_problem(base: Path | None, suffixes: list[str]) -> str:
+    """Why files `base` + each of `suffixes` cannot be written ("" when they can be)."""
+    if base is None:
+        return "Type where the files go: a folder and a name, such as ~/scene"
+    if not base.name or base.name in (".", "..") or base.is_dir():
+        return f"{base} is a folder: add a name for the files, such as {base / 'scene'}"
+    folder = base.parent
+    if not folder.is_dir():
+        return f"The folder {folder} does not exist"
+    if not os.access(folder, os.W_OK):
+        return f"The folder {folder} cannot be written to"
+    for suffix in suffixes:
+        target = base.with_name(base.name + suffix)
+        if target.is_dir():
+            return f"{target} is a folder; choose another name"
+    return ""
 
 
 class ExportDialog(QDialog):
@@ -116,17 +141,30 @@ class ExportDialog(QDialog):
         self.speaker.setEnabled(self.boxes["dat"].isChecked())
         request = self.request()
         ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
-        ok.setEnabled(bool(request.targets()) and bool(self.base.text().strip()))
-        self.what.setText("\n".join(str(p) for p in request.targets()) or "Choose a format")
+        problem = self.problem()
+        ok.setEnabled(bool(request.targets()) and not problem)
+        self.what.setProperty("problem", bool(problem))
+        self.what.setText(
+            problem or "\n".join(str(p) for p in request.targets()) or "Choose a format"
+        )
 
     def _browse(self) -> None:
         name, _ = QFileDialog.getSaveFileName(self, "Export to", self.base.text())
         if name:
             self.base.setText(str(Path(name).with_suffix("")))
 
+    def _base_path(self) -> Path | None:
+        text = self.base.text().strip()
+        return Path(text).expanduser() if text else None
+
+    def problem(self) -> str:
+        """Why the files cannot go where the path says ("" when they can)."""
+        return path_problem(self._base_path(), [FORMATS[k][1] for k in self.chosen()])
+
     def request(self) -> ExportRequest:
-        base = Path(self.base.text().strip() or "export")
-        paths = {k: base.with_name(base.name + FORMATS[k][1]) for k in self.chosen()}
+        base = self._base_path()
+        wanted = [] if base is None or self.problem() else self.chosen()
+        paths = {k: base.with_name(base.name + FORMATS[k][1]) for k in wanted if base}
         return ExportRequest(
             bml_target=self.bml_target.currentText(),
             character=self.speaker.currentData() if "dat" in paths else None,
@@ -134,6 +172,10 @@ class ExportDialog(QDialog):
         ).with_paths(paths)
 
     def accept(self) -> None:
+        problem = self.problem()
+        if problem:  # Enter in the path field comes here even with Export off
+            self.what.setText(problem)
+            return
         self.stored.setValue("export/formats", self.chosen())
         self.stored.setValue("export/bml_target", self.bml_target.currentText())
         super().accept()

@@ -1,14 +1,17 @@
-"""Viseme and expression sliders for one character: moving one changes the "current face" the
-preview shows; Key writes the moved values at the playhead as one undoable step (SetKey
-commands in a Macro). When the playhead moves, the sliders follow the tracks' values.
+"""Viseme and expression sliders for one character, under a heading per group, each with its
+value beside it: moving one changes the "current face" the preview shows; Key writes the moved
+values at the playhead as one undoable step (SetKey commands in a Macro). When the playhead
+moves, the sliders follow the tracks' values.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QComboBox,
-    QFormLayout,
+    QGridLayout,
     QHBoxLayout,
     QLabel,
     QPushButton,
@@ -24,7 +27,21 @@ from studio.model.kinds import Expression, TrackKind
 from studio.model.project import ExpressionKey, Key, VisemeKey
 from studio.ui.session import Session
 
+
+@dataclass(frozen=True)
+class SliderFace:
+    """The sliders' face as the preview shows it: whose (the dock's character) and the weights."""
+
+    character_id: str | None
+    viseme: dict[str, float]
+    expression: dict[str, float]
+
+    def groups(self) -> dict[str, dict[str, float]]:
+        return {"viseme": self.viseme, "expression": self.expression}
+
+
 STEPS = 100
+HEADINGS = {"viseme": "Visemes", "expression": "Expressions"}
 
 
 class FaceSliders(QWidget):
@@ -32,6 +49,8 @@ class FaceSliders(QWidget):
         super().__init__(parent)
         self.session = session
         self.sliders: dict[tuple[str, str], QSlider] = {}  # ("viseme" | "expression", name)
+        self.values: dict[tuple[str, str], QLabel] = {}  # the number beside each slider
+        self.headings: dict[str, QLabel] = {}  # by group
         self.moved: set[tuple[str, str]] = set()
         self.character = QComboBox(self)
         self.character.setObjectName("faceCharacter")
@@ -40,13 +59,15 @@ class FaceSliders(QWidget):
         self.key_button.setObjectName("faceKey")
         self.key_button.setToolTip("Write the moved sliders' values as keys at the playhead")
         self.key_button.clicked.connect(self.key)
-        self.form = QFormLayout()
+        self.grid = QGridLayout()
+        self.grid.setVerticalSpacing(2)
+        self.grid.setColumnStretch(1, 1)
         top = QHBoxLayout()
         top.addWidget(self.character, 1)
         top.addWidget(self.key_button)
         layout = QVBoxLayout(self)
         layout.addLayout(top)
-        layout.addLayout(self.form)
+        layout.addLayout(self.grid)
         layout.addStretch(1)
         self.character.currentIndexChanged.connect(lambda _i: self.follow())
         session.reset.connect(self.rebuild)
@@ -67,22 +88,45 @@ class FaceSliders(QWidget):
         for c in project.characters:
             self.character.addItem(c.name, c.id)
         self.character.blockSignals(False)
-        while self.form.rowCount():
-            self.form.removeRow(0)
-        self.sliders = {}
-        names = [("viseme", v) for v in project.settings.viseme_set.visemes]
-        names += [("expression", e.value) for e in Expression]
-        for group, name in names:
-            slider = QSlider(Qt.Orientation.Horizontal, self)
-            slider.setObjectName(f"{group}:{name}")
-            slider.setRange(0, STEPS)
-            slider.setToolTip(f"The {group} {name}'s weight (0 to 1)")
-            slider.valueChanged.connect(lambda _v, k=(group, name): self._on_slider(k))
-            self.sliders[(group, name)] = slider
-            self.form.addRow(QLabel(f"{name}", self), slider)
+        while (item := self.grid.takeAt(0)) is not None:
+            if (widget := item.widget()) is not None:
+                widget.hide()  # at once: deleteLater waits for the event loop
+                widget.deleteLater()
+        self.sliders, self.values, self.headings = {}, {}, {}
+        groups = {
+            "viseme": list(project.settings.viseme_set.visemes),
+            "expression": [e.value for e in Expression],
+        }
+        for group, names in groups.items():
+            heading = QLabel(f"<b>{HEADINGS[group]}</b>", self)
+            heading.setObjectName(f"heading:{group}")
+            self.headings[group] = heading
+            self.grid.addWidget(heading, self.grid.rowCount(), 0, 1, 3)
+            for name in names:
+                self._add_row(group, name)
         enabled = bool(project.characters)
         self.key_button.setEnabled(enabled)
         self.follow()
+
+    def _add_row(self, group: str, name: str) -> None:
+        key, row = (group, name), self.grid.rowCount()
+        slider = QSlider(Qt.Orientation.Horizontal, self)
+        slider.setObjectName(f"{group}:{name}")
+        slider.setRange(0, STEPS)
+        slider.setToolTip(f"The {group} {name}'s weight (0 to 1)")
+        slider.valueChanged.connect(lambda _v, k=key: self._on_slider(k))
+        value = QLabel(self)
+        value.setObjectName(f"{group}:{name}:value")
+        value.setMinimumWidth(self.fontMetrics().horizontalAdvance("0.00") + 4)
+        value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        self.sliders[key], self.values[key] = slider, value
+        self.grid.addWidget(QLabel(name, self), row, 0)
+        self.grid.addWidget(slider, row, 1)
+        self.grid.addWidget(value, row, 2)
+        self._show_value(key)
+
+    def _show_value(self, key: tuple[str, str]) -> None:
+        self.values[key].setText(f"{self.sliders[key].value() / STEPS:.2f}")
 
     def _on_changed(self, _change: object) -> None:
         if self.character.count() != len(self.session.project.characters):
@@ -92,7 +136,13 @@ class FaceSliders(QWidget):
 
     def _on_slider(self, key: tuple[str, str]) -> None:
         self.moved.add(key)
-        self.session.face_changed.emit(self.current_face())
+        self._show_value(key)
+        self.session.face_changed.emit(self.shown_face())
+
+    def shown_face(self) -> SliderFace:
+        """What the sliders show, and whose face it is (what `face_changed` carries)."""
+        face = self.current_face()
+        return SliderFace(self.character_id, face["viseme"], face["expression"])
 
     def current_face(self) -> dict[str, dict[str, float]]:
         out: dict[str, dict[str, float]] = {"viseme": {}, "expression": {}}
@@ -116,8 +166,9 @@ class FaceSliders(QWidget):
             slider.blockSignals(True)
             slider.setValue(round(weights[group].get(name, 0.0) * STEPS))
             slider.blockSignals(False)
+            self._show_value((group, name))
         self.moved.clear()
-        self.session.face_changed.emit(self.current_face())
+        self.session.face_changed.emit(self.shown_face())
 
     def key_commands(self) -> list[Command]:
         cid = self.character_id

@@ -122,12 +122,12 @@ class LibraryPanel(QWidget):
         for category, names in library.categories().items():
             group = QTreeWidgetItem(root, [category])
             for name in names:
-                motion = library[name]
+                summary = library.summary(name)
                 leaf = QTreeWidgetItem(group, [name])
                 leaf.setData(0, KIND_ROLE, "animation")
                 leaf.setData(0, NAME_ROLE, name)
                 leaf.setToolTip(
-                    0, f"{name}: {motion.duration_s:.2f} s, {category}; drag onto a lane"
+                    0, f"{name}: {summary.duration_s:.2f} s, {category}; drag onto a lane"
                 )
         props = self._group(PROPS)
         for kind in _prop_kinds():

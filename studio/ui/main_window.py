@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from PySide6.QtCore import Qt, QTimer
+from PySide6.QtCore import QSize, QTimer
 from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget,
@@ -19,7 +19,6 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QProgressBar,
     QPushButton,
-    QScrollArea,
     QUndoView,
     QWidget,
 )
@@ -31,7 +30,8 @@ from studio.model.schedule import Schedule
 from studio.model.summary import summarize
 from studio.pipeline.exports import ExportRequest
 from studio.timeline.view import TimelineView
-from studio.ui.app_settings import APP_NAME, settings
+from studio.ui import layout
+from studio.ui.app_settings import APP_NAME, forget_layout, settings
 from studio.ui.composer_box import ComposerBox
 from studio.ui.director_panel import DirectorPanel
 from studio.ui.export_dialog import FORMATS
@@ -43,9 +43,9 @@ from studio.ui.playback import Playback
 from studio.ui.preferences import Preferences
 from studio.ui.preview_dock import PreviewPanel
 from studio.ui.project_tree import ProjectTree, plural
-from studio.ui.registration_table import RegistrationPanel
+from studio.ui.registration_table import RegistrationPanel, conflict_warnings
 from studio.ui.session import Session
-from studio.ui.shortcuts import install_transport_keys
+from studio.ui.shortcuts import install_timeline_keys, install_transport_keys
 from studio.ui.window_dialogs import WindowDialogs
 
 STATUS_MESSAGE_MS = 4000
@@ -62,17 +62,6 @@ def status_text(project: Project, schedule: Schedule) -> str:
         f"{plural(len(project.characters), 'character')}, {plural(n_clips, 'clip')},"
         f" {schedule.duration_s:.2f} s"
     )
-
-
-def scrolled(panel: QWidget) -> QScrollArea:
-    """`panel` in a scroll area, so its dock can be made smaller than the panel's controls
-    (the window then fits a laptop's screen) and scrolls instead."""
-    area = QScrollArea()
-    area.setWidget(panel)
-    area.setWidgetResizable(True)
-    area.setFrameShape(QScrollArea.Shape.NoFrame)
-    area.setToolTip(panel.toolTip())
-    return area
 
 
 def _is_speech(project: Project, clip_id: str) -> bool:
@@ -97,7 +86,6 @@ class MainWindow(WindowDialogs, QMainWindow):
     ) -> None:
         super().__init__(parent)
         self.setObjectName("mainWindow")
-        self.resize(1280, 800)
         self.session = Session(project, path, library, self)
         self.files = FileActions(self.session, self, self)
         self.files.load_warnings = list(warnings)
@@ -109,6 +97,7 @@ class MainWindow(WindowDialogs, QMainWindow):
         self._make_actions()
         self._make_menus()
         install_transport_keys(self, self.transport)
+        install_timeline_keys(self, self.timeline, self.transport)
         self._connect()
         self.autosave_timer = QTimer(self)  # its interval is a preference (_restore_layout)
         self.autosave_timer.timeout.connect(self.autosave)
@@ -135,24 +124,15 @@ class MainWindow(WindowDialogs, QMainWindow):
 
     @property
     def warnings(self) -> list[str]:
-        """The load's warnings and the schedule's, as `studio info` lists them."""
+        """The load's warnings and the schedule's, as `studio info` lists them, and each
+        registration conflict (two clips holding one joint at once)."""
         info = summarize(self.project, self.session.schedule, self.files.load_warnings)
         texts: list[str] = info["warnings"]
-        return texts
+        return texts + conflict_warnings(self.project, self.session.conflicts)
 
     # -- docks ---------------------------------------------------------------------------
-    def _dock(self, name: str, title: str, widget: QWidget, area: Qt.DockWidgetArea) -> QDockWidget:
-        dock = QDockWidget(title, self)
-        dock.setObjectName(name)
-        dock.setWidget(widget)
-        dock.setToolTip(title)
-        self.addDockWidget(area, dock)
-        self.docks[name] = dock
-        return dock
-
     def _make_docks(self) -> None:
-        s, area = self.session, Qt.DockWidgetArea
-        self.docks: dict[str, QDockWidget] = {}
+        s = self.session
         self.setDockNestingEnabled(True)
         self.timeline = TimelineView(s, self)
         self.tree = ProjectTree(s.project, s.schedule, self)
@@ -165,30 +145,25 @@ class MainWindow(WindowDialogs, QMainWindow):
         self.history = QUndoView(s.stack, self)
         self.history.setEmptyLabel("Opened")
         self.history.setToolTip("Every edit; click one to go back to it")
-        self._dock("composer", "Composer", self.composer, area.TopDockWidgetArea)
-        self._dock("library", "Library", self.library, area.LeftDockWidgetArea)
-        project_dock = self._dock("project", "Project", self.tree, area.LeftDockWidgetArea)
-        self._dock("preview", "Preview", self.preview, area.RightDockWidgetArea)
-        face = self._dock("faceSliders", "Face", scrolled(self.face), area.RightDockWidgetArea)
-        director = self._dock(
-            "director", "Director", scrolled(self.director), area.RightDockWidgetArea
+        self.docks: dict[str, QDockWidget] = layout.make_docks(
+            self,
+            composer=("Composer", self.composer),
+            library=("Library", self.library),
+            project=("Project", self.tree),
+            preview=("Preview", self.preview),
+            faceSliders=("Face", layout.scrolled(self.face)),
+            director=("Director", layout.scrolled(self.director)),
+            timeline=("Timeline", self.timeline),
+            registrationTable=("Registration", self.registration),
+            history=("History", self.history),
         )
-        self._dock("timeline", "Timeline", self.timeline, area.BottomDockWidgetArea)
-        reg = self._dock(
-            "registrationTable", "Registration", self.registration, area.BottomDockWidgetArea
-        )
-        history = self._dock("history", "History", self.history, area.LeftDockWidgetArea)
-        self.tabifyDockWidget(face, director)
-        self.tabifyDockWidget(self.docks["timeline"], reg)
-        self.tabifyDockWidget(project_dock, history)
-        self.resizeDocks(
-            [self.docks["composer"], self.docks["timeline"]], [90, 420], Qt.Orientation.Vertical
-        )
-        self.resizeDocks([self.docks["library"], face], [300, 380], Qt.Orientation.Horizontal)
-        self.resizeDocks([self.docks["preview"], face], [380, 240], Qt.Orientation.Vertical)
-        self.docks["timeline"].raise_()
-        face.raise_()
-        self.library.raise_()
+        self.layouts = layout.DockLayout(self, self.docks)  # the default arrangement
+
+    def reset_layout(self, available: QSize | None = None) -> layout.Arrangement:
+        """View ▸ Reset Layout: the kept layout is forgotten and the docks arranged anew for
+        the screen (or a screen whose free area is `available`)."""
+        forget_layout(settings())
+        return self.layouts.arrange(available)
 
     def _make_status_bar(self) -> None:
         self._summary_label = QLabel(self)
@@ -236,6 +211,7 @@ class MainWindow(WindowDialogs, QMainWindow):
             lambda who, take, at: None if self.files.busy() else jobs.voice(who, take, at)
         )
         self.composer.composed.connect(self._on_composed)
+        self.composer.composed.connect(lambda _c: self.layouts.fit_composer())
         self.timeline.lipsyncRequested.connect(lambda ids: self.lipsync(ids))
         if s.speech_timer.job is not None and s.speech_timer.busy:  # began as docks were built
             self._on_speech_job(s.speech_timer.job)
@@ -367,10 +343,21 @@ class MainWindow(WindowDialogs, QMainWindow):
         speech_menu.addAction(self.lipsync_action)
         view_menu = bar.addMenu("&View")
         view_menu.addAction(self.fit_action)
+        self.reset_layout_action = view_menu.addAction("&Reset Layout")
+        self.reset_layout_action.setToolTip("Arrange the panels for this screen, as at first start")
+        self.reset_layout_action.triggered.connect(lambda: self.reset_layout())
         self.collapse_action = view_menu.addAction("&Collapse Character Lanes")
         self.collapse_action.setCheckable(True)
         self.collapse_action.setToolTip("Show each character as one row with all its clips")
         self.collapse_action.toggled.connect(self.timeline.set_collapsed)
+        self.empty_lanes_action = view_menu.addAction("Show &Empty Lanes")
+        self.empty_lanes_action.setCheckable(True)
+        self.empty_lanes_action.setToolTip(
+            "Show each character's body and gesture lanes even while nothing is on them"
+            " (a drop on the character's header picks the lane anyway)"
+        )
+        self.empty_lanes_action.toggled.connect(lambda on: self.timeline.set_hide_empty(not on))
+        self.timeline.set_hide_empty(True)
         self.waveform_action = view_menu.addAction("Speech &Waveforms")
         self.waveform_action.setCheckable(True)
         self.waveform_action.setChecked(self.timeline.show_waveforms)
@@ -458,18 +445,11 @@ class MainWindow(WindowDialogs, QMainWindow):
     # -- layout between runs -------------------------------------------------------------
     def _restore_layout(self) -> None:
         stored = settings()
-        geometry, state = stored.value("window/geometry"), stored.value("window/state")
-        if geometry is not None:
-            self.restoreGeometry(geometry)
-        if state is not None:
-            self.restoreState(state)
+        self.layouts.restore(stored)
         self.apply_preferences(Preferences.load(stored))
 
     def save_layout(self) -> None:
-        stored = settings()
-        stored.setValue("window/geometry", self.saveGeometry())
-        stored.setValue("window/state", self.saveState())
-        stored.sync()
+        self.layouts.save(settings())
 
     # -- the file work (FileActions), as the menus and tests know it ----------------------
     def new_project(self) -> None:

@@ -7,7 +7,8 @@ should do at a playhead time is plain arithmetic (`expected`): inside its clip i
 the time since the clip started (within the current loop pass); outside it is paused. Players
 are started at their clip's start with that offset, paused at its end, moved again whenever the
 playhead jumps (a scrub, Home/End, a step) or drifts from the expected position. Sound plays
-only at normal speed forwards; shuttling (J/L) and stepping are silent. With no audio output
+only at normal speed forwards; shuttling (J/L) and stepping are silent. With an in/out range
+(I, O: studio.ui.shuttle) playback loops within it, and the players are moved at each loop. With no audio output
 device playback still runs, silently, and `notice` says so once.
 """
 
@@ -312,11 +313,14 @@ class Playback(Shuttle):
             self.playing_changed.emit(False)
 
     def _tick(self) -> None:
+        before = self.session.playhead_s
         self._ticking = True
         try:
             super()._tick()
         finally:
             self._ticking = False
+        if (self.session.playhead_s - before) * self.speed < 0:  # looped in the in/out range
+            self.sync(jumped=True)
 
     def _on_playhead(self, _t: float) -> None:
         if self.playing:

@@ -8,16 +8,19 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from PySide6.QtCore import QTimer
 from PySide6.QtGui import QGuiApplication
-from PySide6.QtWidgets import QComboBox, QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from studio.ui.session import Session
 
 if TYPE_CHECKING:
     from studio.preview.widget import PreviewView
+    from studio.ui.face_sliders import SliderFace
 
 NO_GL_PLATFORMS = ("offscreen", "minimal")
 CAMERAS = (("director", "Director's camera"), ("free", "Free camera"))
+CLOSE_UP = "close-up:"  # studio.preview.widget's mode for a face close-up (not imported: GL)
 
 
 def platform_has_gl() -> bool:
@@ -33,17 +36,24 @@ class PreviewPanel(QWidget):
         self.session = session
         self.camera_box = QComboBox(self)
         self.camera_box.setObjectName("previewCamera")
-        self.camera_box.setToolTip("Film with the director's camera or steer a free one")
-        for mode, text in CAMERAS:
-            self.camera_box.addItem(text, mode)
+        self.camera_box.setToolTip(
+            "Film with the director's camera, steer a free one, or watch a character's face"
+        )
+        self._fill_cameras()
         self.face = QLabel(self)
         self.face.setObjectName("previewFace")
-        self.face.setWordWrap(True)
         self.face.setToolTip("The face the sliders set")
+        # Cut rather than widen the dock when many sliders are up (the tooltip has it all).
+        self.face.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self._builder: Any = None
-        self._face: dict[str, dict[str, float]] = {}
+        self._face: SliderFace | None = None
         layout = QVBoxLayout(self)
-        layout.addWidget(self.camera_box)
+        layout.setContentsMargins(2, 2, 2, 2)
+        layout.setSpacing(2)
+        row = QHBoxLayout()  # one row above the picture, which has the rest of the height
+        row.addWidget(self.camera_box)
+        row.addWidget(self.face, 1)
+        layout.addLayout(row)
         self.view, self._reason = self._start(platform_has_gl() if use_gl is None else use_gl)
         view = self.view
         if view is not None:
@@ -61,8 +71,13 @@ class PreviewPanel(QWidget):
             self.image.setText(f"No 3D preview: {self._reason}")
             self.camera_box.setEnabled(False)
             layout.addWidget(self.image, 1)
-        layout.addWidget(self.face)
-        session.playhead_changed.connect(lambda _t: self.refresh())
+        # Changes come in bursts (a new project: the reset, the sliders following, the
+        # playhead): the picture is drawn once, when the burst is over.
+        self._pending = QTimer(self)
+        self._pending.setSingleShot(True)
+        self._pending.setInterval(0)
+        self._pending.timeout.connect(self.refresh)
+        session.playhead_changed.connect(lambda _t: self._pending.start())
         session.changed.connect(self._on_change)
         session.reset.connect(lambda: self._on_change(None))
         session.face_changed.connect(self._on_face)
@@ -98,24 +113,46 @@ class PreviewPanel(QWidget):
             self._builder = SceneBuilder(evaluator, aspect)
         self._builder.aspect = aspect
         scene = self._builder.at(self.session.playhead_s)
-        chars = self.session.project.characters
-        if self._face and chars:
-            face = self._face
-            scene = with_face(
-                scene, chars[0].id, face.get("viseme", {}), face.get("expression", {})
-            )
+        face = self._face
+        if face is not None and face.character_id is not None:
+            scene = with_face(scene, face.character_id, face.viseme, face.expression)
         return scene
 
-    def _on_face(self, face: dict[str, dict[str, float]]) -> None:
+    def _on_face(self, face: SliderFace) -> None:
         self._face = face
-        shown = [f"{n} {w:.2f}" for g in face.values() for n, w in g.items() if w > 0]
+        shown = [f"{n} {w:.2f}" for g in face.groups().values() for n, w in g.items() if w > 0]
         self.face.setText("Face: " + (", ".join(shown) or "neutral"))
-        self.refresh()
+        self.face.setToolTip(f"The face the sliders set: {', '.join(shown) or 'neutral'}")
+        self._pending.start()
+
+    def _fill_cameras(self) -> None:
+        """The director's and the free camera, then a close-up of each character's face."""
+        chosen = self.camera_box.currentData()
+        modes = [*CAMERAS] + [
+            (f"{CLOSE_UP}{c.id}", f"Close-up: {c.name}") for c in self.session.project.characters
+        ]
+        if [
+            (self.camera_box.itemData(i), self.camera_box.itemText(i))
+            for i in range(self.camera_box.count())
+        ] == modes:
+            return
+        self.camera_box.blockSignals(True)
+        self.camera_box.clear()
+        for mode, text in modes:
+            self.camera_box.addItem(text, mode)
+        index = self.camera_box.findData(chosen)
+        self.camera_box.setCurrentIndex(max(index, 0))
+        self.camera_box.blockSignals(False)
+        if index < 0 and chosen is not None and self.view is not None:
+            self.view.set_camera_mode("director")  # that character is gone
 
     def _on_change(self, _change: object) -> None:
         self._builder = None
-        self.refresh()
+        self._fill_cameras()
+        self._pending.start()
 
     def refresh(self) -> None:
+        """Draw the scene at the playhead now (changes draw it once the event loop is idle)."""
+        self._pending.stop()
         if self.view is not None and self.isVisible():
             self.view.refresh()

@@ -16,13 +16,17 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from studio.edit import Change, Command
+from studio.engine.conflict_cache import ConflictIndex
 from studio.engine.library import MotionLibrary, builtin_library
 from studio.engine.motion import Motion
+from studio.model.content import SpeechContent
 from studio.model.project import Project
 from studio.model.schedule import Schedule, resolve
+from studio.model.speech_timing import SpeechTiming
 from studio.ui.speech_timer import SpeechTimer
 
 if TYPE_CHECKING:  # for the annotation; `schedule` imports it where it speaks the project
+    from studio.engine.registration import Conflict
     from studio.speech.project_speech import ProjectSpeech
 
 EDIT_ERRORS = (ValueError, KeyError, TypeError)
@@ -71,6 +75,11 @@ class Session(QObject):
         self._project, self._path = project, path
         self._library = library if library is not None else builtin_library()
         self._schedule: Schedule | None = None
+        self._last_schedule: Schedule | None = None  # the last one solved, kept over edits
+        self._timings: dict[str, SpeechTiming] | None = None
+        self._speech_kept = False  # True: the last edit left the speech (and timings) as it was
+        self._conflicts: list[Conflict] | None = None
+        self._conflict_index = ConflictIndex()
         self._speech: ProjectSpeech | None = None
         self.speech_timer = SpeechTimer(self)
         self.speech_timer.spoken.connect(self._on_spoken)
@@ -102,16 +111,41 @@ class Session(QObject):
         info` times it. Long new lines are estimated until `speech_timer` has spoken them in
         the background; `changed` tells when."""
         if self._schedule is None:
-            timings, self._speech = None, None
-            try:
-                from studio.speech.project_speech import timings_of
-
-                self._speech = self.speech_timer.speak(self._project)
-                timings = timings_of(self._project, self._speech)
-            except Exception:  # no voice, no engine: the schedule estimates the speech instead
-                timings, self._speech = None, None
-            self._schedule = resolve(self._project, timings)
+            if not self._speech_kept:
+                self._speech, self._timings = self._speak()
+            # Solved again only where the edit reached (studio/model/schedule_cache.py).
+            self._schedule = self._last_schedule = resolve(self._project, self._timings)
         return self._schedule
+
+    def _speak(self) -> tuple[ProjectSpeech | None, dict[str, SpeechTiming] | None]:
+        try:
+            from studio.speech.project_speech import timings_of
+
+            speech = self.speech_timer.speak(self._project)
+            return speech, timings_of(self._project, speech)
+        except Exception:  # no voice, no engine: the schedule estimates the speech instead
+            return None, None
+
+    def _speech_unchanged_by(self, change: Change) -> bool:
+        """Whether the speech as last spoken still holds after `change`: none of its ids is a
+        speech clip (before or now), a character (whose voice it is) or anything the last
+        schedule did not know, and neither the structure nor the head changed. Then an edit of
+        a big project does not walk every clip for its lines again."""
+        last, speech = self._last_schedule, self._speech
+        if change.structure or change.head or last is None or speech is None:
+            return False
+        if not change.ids and not change.tracks:
+            return False  # not an edit: the speech itself was spoken or cancelled meanwhile
+        spoken = speech.results.keys() | speech.pending.keys() | last.words.keys()
+        for ident in change.ids:
+            if ident not in last.clip_ranges or ident in spoken:
+                return False
+            try:
+                if isinstance(self._project.clip(ident).content, SpeechContent):
+                    return False
+            except KeyError:
+                return False
+        return True
 
     def _on_spoken(self, clip_ids: frozenset[str]) -> None:
         """Long lines were synthesised in the background: time them as spoken, and move or
@@ -133,6 +167,16 @@ class Session(QObject):
             self.refused.emit(problem)
 
     @property
+    def conflicts(self) -> list[Conflict]:
+        """The registration conflicts of `schedule` (clips of one character holding a joint at
+        once), as `studio info` lists them; worked out once per change."""
+        if self._conflicts is None:
+            # Worked out again only for the clips an edit moved (engine/conflict_cache.py).
+            self._conflict_index.update(self._project, self._library, self.schedule)
+            self._conflicts = self._conflict_index.conflicts()
+        return self._conflicts
+
+    @property
     def speech(self) -> ProjectSpeech | None:
         """The project's speech as synthesised for `schedule` (each clip's samples and sample
         rate), or None where it could not be synthesised; recomputed with the schedule."""
@@ -142,7 +186,9 @@ class Session(QObject):
     def replace(self, project: Project, path: Path | None, library: MotionLibrary) -> None:
         """Show another project: the history is cleared, the selection emptied."""
         self._project, self._path, self._library = project, path, library
-        self._schedule, self._speech = None, None
+        self._schedule, self._speech, self._conflicts = None, None, None
+        self._conflict_index = ConflictIndex()
+        self._last_schedule, self._speech_kept = None, False
         self._selection = frozenset()
         self.stack.clear()
         self.reset.emit()
@@ -150,6 +196,7 @@ class Session(QObject):
 
     def add_motions(self, motions: Iterable[Motion]) -> None:
         self._library = self._library.with_motions(motions)
+        self._conflicts = None  # clips may play what was just added
 
     # -- edits -------------------------------------------------------------------------
     def push(self, command: Command) -> bool:
@@ -165,7 +212,10 @@ class Session(QObject):
         return True
 
     def notify(self, change: Change) -> None:
-        self._schedule, self._speech = None, None
+        self._speech_kept = self._speech_unchanged_by(change)
+        self._schedule, self._conflicts = None, None
+        if not self._speech_kept:
+            self._speech = None
         gone = {i for i in self._selection if not self._exists(i)}
         if gone:
             self._selection = self._selection - gone

@@ -197,3 +197,16 @@ def test_look_around_turns_left_then_right(library: dict[str, Motion]) -> None:
     facing = quat.rotate(world, np.array([0.0, 0.0, 1.0]))
     assert facing[0, 0] > 0.5 and facing[1, 0] < -0.5  # +X is the figure's left
     assert np.all(facing[:, 2] > np.cos(np.deg2rad(85)))
+
+
+def test_the_library_lists_every_shipped_motion_from_its_header_as_the_full_read_says() -> None:
+    """The Library dock lists animations (category, length) without reading their curves; what
+    it shows must be what reading the whole file gives."""
+    from studio.engine.library import builtin_library
+
+    listed = builtin_library.__wrapped__()  # a fresh library: nothing read yet
+    for name in listed:
+        summary = listed.summary(name)
+        motion = listed[name]
+        assert (summary.category, summary.duration_s) == (motion.category, motion.duration_s)
+    assert listed.summary("wave").category == "gesture"

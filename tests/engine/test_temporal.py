@@ -132,7 +132,9 @@ def test_endpoint_ties_drag_the_partner_by_the_same_delta() -> None:
 def test_ordering_moves_the_partner_only_when_broken_and_by_the_least() -> None:
     p = pair(R.PRECEDES)  # a 5-6, b 7-8
     edit = solve_move(p, "a", 0.5)
-    assert [c.label for c in edit.command.children] == ["Move clip a"]
+    assert [(type(c).__name__, getattr(c, "clip_id", None)) for c in edit.command.children] == [
+        ("MoveClip", "a")
+    ]
     p = pair(R.PRECEDES)
     apply(p, solve_move(p, "a", 3.0).command)  # a 8-9 overtakes b
     assert p.clip("b").start.offset_s == pytest.approx(9.0 + MARGIN_S)
@@ -152,7 +154,7 @@ def test_a_chain_of_meets_moves_as_one() -> None:
     )
     edit = solve_move(p, "a", 2.0)
     assert edit.problems == []
-    assert edit.command.label == "Move clip a with b, c"
+    assert edit.command.label == "Move walk (John) +2.00 s with 2 related clips"
     apply(p, edit.command)
     assert [p.clip(c).start.offset_s for c in "abc"] == [2.0, 3.0, 5.0]
 
@@ -176,7 +178,9 @@ def test_content_longer_than_its_container_is_reported_not_moved() -> None:
     # a (3 s) "during" b (1 s) cannot hold, whatever moves.
     p = build([body("a", 0, 3), body("b", 1, 1)], [Relation("a", "b", R.DURING)])
     edit = solve_move(p, "b", 0.5)
-    assert [c.label for c in edit.command.children] == ["Move clip b"]
+    assert [(type(c).__name__, getattr(c, "clip_id", None)) for c in edit.command.children] == [
+        ("MoveClip", "b")
+    ]
     assert len(edit.problems) == 1
     assert "'a during b' cannot hold: a lasts 3 s and b 1 s" in edit.problems[0]
 

@@ -12,7 +12,7 @@ from html import escape
 from pathlib import Path
 
 import pytest
-from PySide6.QtGui import QShortcut
+from PySide6.QtGui import QAction, QShortcut
 from pytestqt.qtbot import QtBot
 
 from studio.model.project import Project
@@ -50,3 +50,24 @@ def test_every_key_the_window_answers_to_is_in_the_help(qtbot: QtBot) -> None:
     html = window.keys_help_html()
     for key, what in HELP:
         assert escape(key) in html and escape(what) in html
+
+
+def help_tokens() -> set[str]:
+    listed = " ".join(k for k, _v in HELP)
+    return set(re.split(r"[ ,/]+", listed)) | {",", "."}
+
+
+def test_every_shortcut_of_every_action_and_the_timeline_keys_are_in_the_help(
+    qtbot: QtBot,
+) -> None:
+    window = MainWindow(Project())
+    qtbot.addWidget(window)
+    keys = {
+        k.toString() for a in window.findChildren(QAction) for k in a.shortcuts() if not k.isEmpty()
+    }
+    keys |= {s.key().toString() for s in window.findChildren(QShortcut)}
+    assert {"Ctrl+Y", "M", "I", "O", "Alt+X", "Shift+Left", "Ctrl+A", "+", "-", "="} <= keys
+    # the timeline's own keys (TimelineView.keyPressEvent: they need its focus)
+    keys |= {"Left", "Right", "Alt+Left", "Alt+Right", "Delete", "Ctrl+C", "Ctrl+V"}
+    missing = keys - help_tokens()
+    assert missing == set(), f"keys missing from Help ▸ Keys and Mouse: {missing}"

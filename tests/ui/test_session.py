@@ -59,7 +59,7 @@ def test_undo_and_redo_restore_the_document(qtbot: QtBot) -> None:
     assert s.push(InsertClip("john/lower_body", clip))
     after = to_bytes(s.project)
     assert after != before
-    assert s.stack.undoText() == "Add clip c1"
+    assert s.stack.undoText() == "Add walk to John's legs"
     s.stack.undo()
     assert to_bytes(s.project) == before
     s.stack.redo()

@@ -121,7 +121,7 @@ def test_trimming_an_edge_resizes_and_undoes(view: TimelineView) -> None:
     assert old is not None
     view.start_drag("cam1", "end")
     view.update_drag(-0.8)
-    assert view.finish_drag(Qt.KeyboardModifier.AltModifier)
+    assert view.finish_drag(Qt.KeyboardModifier.ControlModifier)  # Ctrl: no snapping
     assert session.project.clip("cam1").duration_s == pytest.approx(old - 0.8)
     session.stack.undo()
     assert to_bytes(session.project) == before
@@ -133,7 +133,7 @@ def test_dragging_the_end_of_a_loop_changes_the_loop_count(view: TimelineView) -
     assert clip.loops == 2 and clip.duration_s is not None
     view.start_drag("c2", "end")
     view.update_drag(clip.duration_s)
-    assert view.finish_drag(Qt.KeyboardModifier.AltModifier)
+    assert view.finish_drag(Qt.KeyboardModifier.ControlModifier)
     assert session.project.clip("c2").loops == 3
 
 

@@ -1,5 +1,6 @@
 """Clips that overlap in one lane — the director's key, fill and back lights — are stacked in
-rows of the lane, each readable and each picked where it is drawn."""
+rows (a collapsed character's header: rows of its one lane; a track: a lane's row for each),
+each readable and each picked where it is drawn."""
 
 from __future__ import annotations
 
@@ -15,7 +16,6 @@ from pytestqt.qtbot import QtBot
 from studio.director.director import direct
 from studio.formats import eml
 from studio.model.content import LightContent
-from studio.timeline.items import LANE_FILL
 from studio.timeline.lanes import ClipSpan, LaneContent
 from studio.timeline.view import TimelineView
 from studio.ui.session import Session
@@ -48,19 +48,38 @@ def test_the_three_lights_are_three_rows_you_can_pick(qtbot: QtBot) -> None:
     qtbot.addWidget(view)
     view.resize(900, 600)
     view.show()
-    lane = view.lane_of("light")
-    item = view.items[lane]
+    # A row of the lane's height for each (test_timeline_lanes_inside checks they read).
+    rows = [i for i, lane in enumerate(view.lanes) if lane.track_id == "light"]
     roles = {
         c.id: c.content.role
         for c in session.project.track("light").clips
         if isinstance(c.content, LightContent)
     }
-    assert len(set(roles.values())) == 3 and item.content.levels == 3
+    assert len(set(roles.values())) == 3 and len(rows) == 3
+    assert all(view.items[r].content.levels == 1 for r in rows)
     t = session.schedule.duration_s / 2
     picked = []
-    for level in range(3):
-        y = lane + (1 - LANE_FILL) / 2 + (level + 0.5) * LANE_FILL / 3
-        span, part = item.span_at(t, 1e-3, y)
+    for row in rows:
+        y = row + 0.5
+        span, part = view.items[row].span_at(t, 1e-3, y)
         assert span is not None and part == "move"
         picked.append(roles[span.clip_id])
     assert len(set(picked)) == 3  # one row for each light
+
+
+def test_a_dragged_light_is_ghosted_on_its_own_row(qtbot: QtBot) -> None:
+    result = eml.read(HELLO)
+    session = Session(result.project, None, result.library)
+    assert session.push(direct(session.project, session.schedule))
+    view = TimelineView(session)
+    qtbot.addWidget(view)
+    view.resize(900, 600)
+    view.show()
+    rows = [i for i, lane in enumerate(view.lanes) if lane.track_id == "light"]
+    for row in rows:
+        clip_id = view.items[row].content.spans[0].clip_id
+        view.start_drag(clip_id)
+        view.update_drag(0.5)
+        assert [int(r.top()) for r in view.ghost.rects] == [row]  # where the block is drawn
+        view.finish_drag()
+        session.stack.undo()

@@ -126,6 +126,7 @@ def test_a_wav_dropped_elsewhere_is_refused_with_the_reason(
     take = tmp_path / "take.wav"
     take.write_bytes(b"")
     view = window.timeline
+    window.empty_lanes_action.setChecked(True)  # Mary's body lanes hold nothing
     with qtbot.waitSignal(view.message) as said:
         assert not view.drop_voice(take, _lane(view, "mary/right_arm"), 1.0)
     assert "speech lane" in said.args[0]

@@ -96,9 +96,28 @@ class ClipReader:
     ) -> Clip | None:
         start = self.v.time(el, "time", default_time)
         loops = self.v.integer(el, "loops", 1, low=1, high=100000)
-        if content is None or start is None or loops is None:
+        offset_s = self._clip_begin(el, duration_s)
+        if content is None or start is None or loops is None or offset_s is None:
             return None
-        return Clip(el.get("id", ""), start, content, duration_s, loops, el.get("timeId"))
+        return Clip(el.get("id", ""), start, content, duration_s, loops, el.get("timeId"), offset_s)
+
+    def _clip_begin(self, el: etree._Element, duration_s: float | None) -> float | None:
+        """The in-point `clipBegin` (SMIL's name): seconds cut from the start of the first
+        pass, 0 when absent; it must lie inside the pass."""
+        if el.get("clipBegin") is None:
+            return 0.0
+        offset_s = self.v.duration(el, "clipBegin")
+        if offset_s is None:
+            return None
+        if offset_s < 0 or (duration_s is not None and offset_s >= duration_s):
+            self.v.error(
+                el,
+                f"'clipBegin' must be at least 0 s and less than one pass (duration"
+                f" {duration_s or 0:g} s), not {offset_s:g} s",
+                "clipBegin",
+            )
+            return None
+        return offset_s
 
     def _required_duration(self, el: etree._Element, positive: bool = True) -> float | None:
         if el.get("duration") is None:
@@ -114,7 +133,7 @@ class ClipReader:
         self.v.check_attributes(
             el,
             ("name", "time", "duration"),
-            (*_CLIP_ATTRS, "loops", "speed", "weight", "priority", "prop", "turn"),
+            (*_CLIP_ATTRS, "loops", "clipBegin", "speed", "weight", "priority", "prop", "turn"),
         )
         name = el.get("name", "")
         if el.get("name") is not None and not name.strip():
@@ -260,7 +279,9 @@ class ClipReader:
         return out
 
     def _gesture(self, el: etree._Element) -> Clip | None:
-        self.v.check_attributes(el, ("time", "duration", "handedness"), (*_CLIP_ATTRS, "loops"))
+        self.v.check_attributes(
+            el, ("time", "duration", "handedness"), (*_CLIP_ATTRS, "loops", "clipBegin")
+        )
         hand = self.v.enum(el, "handedness", Handedness)
         duration = self._required_duration(el, positive=False)
         parts: dict[str, etree._Element] = {}

@@ -27,6 +27,7 @@ from studio.model.kinds import BodyChannel, PropClass, TrackKind, VisemeSet
 from studio.model.project import (
     Character,
     Clip,
+    Marker,
     MotionRef,
     Project,
     Prop,
@@ -55,6 +56,7 @@ ROOT_ELEMENTS = (
     "registration",
     "timeline",
     "relations",
+    "markers",
     *LOOSE_ELEMENTS,
 )
 _TIME_ID_RE = re.compile(rf"^{TIME_ID_PATTERN}$")
@@ -129,6 +131,8 @@ class EmlReader:
         self._assign_ids()
         for el in by_tag["relations"]:
             self._relations(el)
+        for el in by_tag["markers"]:
+            self._markers(el)
         self._check_time_ids()
         self._check_animations()
         self._schedule()
@@ -377,6 +381,29 @@ class EmlReader:
                 index = len(self.project.relations)
                 self.project.relations.append(Relation(child.get("a", ""), child.get("b", ""), rel))
                 self.subjects[("relation", str(index))] = (child, "type")
+
+    def _markers(self, el: etree._Element) -> None:
+        """`<markers>`: named points on the timeline, kept in time order."""
+        self.v.check_attributes(el, ())
+        seen = {m.id for m in self.project.markers}
+        for child in el.iterchildren(etree.Element):
+            if child.tag != "marker":
+                self.v.unknown_element(child, "markers", ("marker",))
+                continue
+            if not self.v.check_attributes(child, ("id", "time", "name")):
+                continue
+            ident, name = child.get("id", ""), child.get("name", "")
+            time_s = self.v.duration(child, "time")
+            if not is_valid_id(ident):
+                self.v.error(child, f"'{ident}' is not a valid id (letters, digits, _ . -)", "id")
+            elif ident in seen:
+                self.v.error(child, f"marker id '{ident}' is used twice", "id")
+            elif not name.strip():
+                self.v.error(child, "a marker needs a name", "name")
+            elif time_s is not None:
+                seen.add(ident)
+                self.project.markers.append(Marker(ident, time_s, name))
+        self.project.markers.sort(key=lambda m: m.time_s)
 
     def _check_time_ids(self) -> None:
         seen: dict[str, etree._Element] = {}

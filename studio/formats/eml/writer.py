@@ -1,7 +1,7 @@
 """Writing a project as EML, in one canonical form: the same project gives the same bytes.
 
 Order: head, cast, props, registration overrides, the timeline's non-empty tracks in lane
-order, relations. What defines a clip's look (a shot's distance and angle, a light's colour) is
+order, relations, markers (only when there are some). What defines a clip's look (a shot's distance and angle, a light's colour) is
 always written; modifiers at their neutral value (scale 1, speed 1, loops 1, weight 1, linear
 interpolation) are left out. Numbers are written in their shortest exact form, so a saved file
 reads back to exactly the same project.
@@ -101,6 +101,8 @@ def _clip_common(el: etree._Element, clip: Clip) -> None:
         el.set("duration", format_seconds(clip.duration_s))
     if clip.loops != 1:
         el.set("loops", str(clip.loops))
+    if clip.offset_s:  # an uncut clip is written as it always was
+        el.set("clipBegin", format_seconds(clip.offset_s))
     _set(el, "timeId", clip.time_id)
 
 
@@ -200,6 +202,15 @@ def _track(timeline: etree._Element, track: Track) -> None:
         _key(el, key)
 
 
+def _markers(root: etree._Element, project: Project) -> None:
+    if not project.markers:
+        return  # absent when there are none: files without markers read as they always did
+    el = etree.SubElement(root, "markers")
+    for m in project.markers:
+        attrs = {"id": m.id, "time": format_seconds(m.time_s), "name": m.name}
+        etree.SubElement(el, "marker", attrs)
+
+
 def _indent(el: etree._Element, level: int = 0) -> None:
     if el.tag in MIXED_CONTENT or len(el) == 0:
         return
@@ -224,6 +235,7 @@ def to_tree(project: Project) -> etree._Element:
         rels = etree.SubElement(root, "relations")
         for r in project.relations:
             etree.SubElement(rels, "relation", {"a": r.a, "b": r.b, "type": r.relation.value})
+    _markers(root, project)
     _indent(root)
     return root
 
