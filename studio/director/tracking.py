@@ -1,6 +1,7 @@
 """Where each figure really is while the project plays: its root's travel on the floor, which
-way it faces and where its head is, sampled from the evaluator once per project state, so that
-every shot is framed where its target is during the shot (not where it was placed).
+way it faces and where its head is, sampled from the evaluator (once per project state and
+grid point, and only at the grid points read), so that every shot is framed where its target
+is during the shot (not where it was placed).
 
 `heading_deg` is the one function that says which way a figure faces at a time (the
 evaluator's `heading_deg`: the placement plus the turns of `turn_deg` clips). The tables are read between samples (`TRACK_HZ`), as the occlusion check's walks are.
@@ -56,43 +57,69 @@ class FigureTracks:
             self._evaluator = Evaluator(self.project, builtin_library(), self.schedule)
         return self._evaluator
 
-    def _table(self, character_id: str) -> tuple[Float, Float, Float]:
-        """(root (G, 3), head (G, 3), unwrapped heading (G,) deg) on the grid."""
+    def _tables_of(self, character_id: str) -> tuple[Float, Float, Float]:
+        """(root (G, 3), head (G, 3), heading (G,) deg as evaluated) on the grid, NaN where
+        not yet evaluated: only the grid points that reads fall between are evaluated, so a
+        long project costs what is read of it, not its length."""
         if character_id not in self._tables:
-            ev = self.evaluator
-            pose = ev.pose(character_id, self.grid_s)
-            skeleton = pose.skeleton
-            head = skeleton.index(HEAD_JOINT) if skeleton.has(HEAD_JOINT) else len(skeleton) - 1
-            joints = skeleton.global_transforms(
-                pose.rotations, pose.root_translation
-            ).joint_positions
-            character = ev.plans[character_id].character
-            turns = np.unwrap(np.radians(heading_deg(ev, character, self.grid_s)))
+            g = len(self.grid_s)
             self._tables[character_id] = (
-                np.asarray(pose.root_translation, np.float64),
-                np.asarray(joints[:, head], np.float64),
-                np.degrees(turns),
+                np.full((g, 3), np.nan),
+                np.full((g, 3), np.nan),
+                np.full(g, np.nan),
             )
         return self._tables[character_id]
 
-    def _read(self, table: Float, times_s: Float) -> Float:
+    def _fill(self, character_id: str, index: NDArray[np.int64]) -> None:
+        roots, heads, turns = self._tables_of(character_id)
+        missing = index[np.isnan(turns[index])]
+        if missing.size == 0:
+            return
+        ev = self.evaluator
+        times = self.grid_s[missing]
+        pose = ev.pose(character_id, times)
+        skeleton = pose.skeleton
+        head = skeleton.index(HEAD_JOINT) if skeleton.has(HEAD_JOINT) else len(skeleton) - 1
+        joints = skeleton.global_transforms(pose.rotations, pose.root_translation).joint_positions
+        character = ev.plans[character_id].character
+        roots[missing] = np.asarray(pose.root_translation, np.float64).reshape(-1, 3)
+        heads[missing] = np.asarray(joints[:, head], np.float64).reshape(-1, 3)
+        turns[missing] = heading_deg(ev, character, times)
+
+    def _read(self, character_id: str, which: int, times_s: Float) -> Float:
+        """The table `which` (0 root, 1 head, 2 heading) at `times_s`, linear between grid
+        points and held beyond its ends (as np.interp). Headings are unwrapped over the grid
+        points read, in time order: turns add up within what is read."""
         t = np.atleast_1d(np.asarray(times_s, np.float64))
-        if table.ndim == 1:
-            read: Float = np.interp(t, self.grid_s, table)
-            return read
-        return np.stack([np.interp(t, self.grid_s, table[:, i]) for i in range(3)], axis=1)
+        last = len(self.grid_s) - 1
+        position = np.clip(t * TRACK_HZ, 0.0, float(last))
+        below = np.floor(position).astype(np.int64)
+        above = np.minimum(below + 1, last)
+        frac = position - below
+        need = np.unique(np.concatenate([below, above]))
+        self._fill(character_id, need)
+        table = self._tables_of(character_id)[which]
+        if which == 2:
+            unwrapped = np.degrees(np.unwrap(np.radians(table[need])))
+            a = unwrapped[np.searchsorted(need, below)]
+            b = unwrapped[np.searchsorted(need, above)]
+            turned: Float = a + (b - a) * frac
+            return turned
+        lo, hi = table[below], table[above]
+        read: Float = lo + (hi - lo) * frac[:, None]
+        return read
 
     def root(self, character_id: str, times_s: Float) -> Float:
         """(K, 3) the root's world translation (placement included), metres."""
-        return self._read(self._table(character_id)[0], times_s)
+        return self._read(character_id, 0, times_s)
 
     def head(self, character_id: str, times_s: Float) -> Float:
         """(K, 3) the head's (skullbase's) world centre, metres."""
-        return self._read(self._table(character_id)[1], times_s)
+        return self._read(character_id, 1, times_s)
 
     def heading(self, character_id: str, times_s: Float) -> Float:
         """(K,) which way the figure faces, degrees (unwrapped: turns add up)."""
-        return self._read(self._table(character_id)[2], times_s)
+        return self._read(character_id, 2, times_s)
 
     def travel(self, character: Character, times_s: Float) -> Float:
         """(K, 3) how far the root has gone on the floor from the placement (y 0): what the
