@@ -36,7 +36,7 @@ from studio.model.project import Character, Clip, Project, character_tracks
 N_CLIPS, N_CHARACTERS = 10_000, 4  # 4 characters x 10 tracks = 40 lanes (+ headers, scene)
 N_LINES = 40  # speech lines, 10 per character
 SIZE = (1600, 900)
-GOAL_MS, BUILD_GOAL_S, LAUNCH_GOAL_S = 16.0, 0.5, 1.5
+GOAL_MS, BUILD_GOAL_S, LAUNCH_GOAL_S = 16.0, 0.5, 1.0  # issue 19: the window visible within 1 s
 EDIT_GOAL_MS = 50.0  # releasing a drag, a trim or an undo
 RELATION_EVERY = 20  # every 20th clip of a lane precedes the next one: 500 relations
 SENTENCES = (
