@@ -12,6 +12,7 @@ window-1920x1080.png.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -19,6 +20,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 SIZES = ((1366, 768), (1920, 1080))
 PLAYHEAD_S = 1.0
@@ -93,10 +95,42 @@ def grab(project: Path, out: Path, size: str) -> int:
         f"wrote {out} ({size}): window {geometry.width()}×{geometry.height()},"
         f" minimum height {window.minimumSizeHint().height()} px"
     )
+    print(json.dumps(facts(window)))
     window._ask_unsaved = lambda: QMessageBox.StandardButton.Discard  # type: ignore[method-assign]
     window.autosave_timer.stop()
     window.close()
     return 0
+
+
+def facts(window: Any) -> dict[str, Any]:
+    """What the picture should show, for tests/ui/test_layout_on_screens.py: where the preview's
+    picture is on the screen, whether it is the GL widget, the window's minimum height, how many
+    lane rows there are and fit, and whether every face slider is inside the Face dock's view."""
+    from PySide6.QtCore import QPoint
+
+    view = window.preview.view
+    picture = view.gl if view is not None and view.gl is not None else window.preview.image
+    corner = picture.mapToGlobal(QPoint(0, 0))
+    from PySide6.QtWidgets import QScrollArea
+
+    scroll = window.face.parentWidget()
+    while scroll is not None and not isinstance(scroll, QScrollArea):
+        scroll = scroll.parentWidget()
+    sliders = list(window.face.sliders.values())
+    port = scroll.viewport() if scroll is not None else window.face
+    inside = all(
+        port.rect().contains(s.mapTo(port, s.rect().center())) and s.isVisible() for s in sliders
+    )
+    return {
+        "preview": [corner.x(), corner.y(), picture.width(), picture.height()],
+        "gl": picture is not window.preview.image,
+        "camera": window.preview.camera_box.currentText(),
+        "minimum_height": window.minimumSizeHint().height(),
+        "lanes": len(window.timeline.lanes),
+        "lanes_shown": window.timeline.rows_shown(),
+        "sliders": len(sliders),
+        "sliders_in_view": inside,
+    }
 
 
 if __name__ == "__main__":
