@@ -18,7 +18,8 @@ import numpy as np
 from studio.composer.approach import CONVERSATION_M, MEET_M, Approacher
 from studio.composer.on_a_top import put_within_reach
 from studio.composer.plan import Block, Chain, Item
-from studio.composer.put_on import WALK, Floor, PutOn, stage_put_on
+from studio.composer.put_on import WALK
+from studio.composer.put_on_staging import put_on_items
 from studio.composer.semantics import Event, Interpreter, PropRef
 from studio.composer.staging import TURN, Stager
 from studio.composer.world import (
@@ -27,8 +28,6 @@ from studio.composer.world import (
     STANDING,
     Figure,
     World,
-    base_radius,
-    entry_or_none,
     facing_heading,
     norm_deg,
 )
@@ -36,7 +35,6 @@ from studio.engine.handover import Handover, plan_handover
 from studio.engine.humanoid import Skeleton
 from studio.engine.library import MotionLibrary
 from studio.engine.motion import LoopMode
-from studio.engine.prop_motion import SET_DOWN
 from studio.engine.props import (
     UnknownPurposeError,
     catalogue,
@@ -370,76 +368,7 @@ class Allocator:
 
     def _put_on(self, e: Event, agent: str, item: Item) -> list[Item]:
         """`item`, and the walk before it, as staged to put its prop on `e.surface`."""
-        content = item.content
-        assert isinstance(content, AnimationContent)
-        surface = e.surface
-        if surface is None or content.animation not in SET_DOWN:
-            return [item]
-        entry = catalogue().resolve(surface.kind).entry
-        if content.prop is None or entry.top_surface() is None:
-            self.place(surface, agent, abs(float(entry.site("x_front")[2])))
-            if entry.top_surface() is None:
-                self.interp.problems.append(
-                    f"'{e.clause.text}': nothing stays on a {surface.kind}; put on the floor"
-                )
-            return [item]
-        staged = self._stage_put_on(agent, surface, content.prop)
-        item.content = AnimationContent(staged.animation, prop=content.prop)
-        item.pass_s = self.library[staged.animation].duration_s
-        items = [item]
-        if staged.walk_passes:
-            walk = self._walk_item(e, agent, staged.walk_passes)
-            item.start_s = walk.end_s
-            items.insert(0, walk)
-            fig = self.world.figures[agent]
-            fig.ground = fig.ground + fig.forward * walk.loops * self._stride()
-        self._report_put_on(e, agent, surface, content.prop, staged)
-        return items
-
-    def _stage_put_on(self, agent: str, surface: PropRef, held: str) -> PutOn:
-        character = self.character(agent)
-        placed = self.world.props.get(surface.id)
-        held_prop = self.world.props.get(held)
-        floor = [
-            Floor(np.array(p.position), base_radius(p.kind))
-            for p in self.world.props.values()
-            if p.id != surface.id and p.position[1] < 1e-6
-        ]
-        staged = stage_put_on(
-            ground_m=self._ground(agent),
-            heading_deg=self.world.figures[agent].heading_deg,
-            surface=catalogue().resolve(surface.kind).entry,
-            surface_at=None if placed is None else np.array(placed.position),
-            held=None if held_prop is None else entry_or_none(held_prop.kind),
-            floor=floor,
-            library=self.library,
-            skeleton=Skeleton.standard(character.loa, character.scale),
-        )
-        if placed is None and staged.surface_at is not None:
-            x, _, z = (round(float(v), 6) for v in staged.surface_at)
-            toward = np.array(self._ground(agent), np.float64) - np.array([x, 0.0, z])
-            heading = facing_heading(surface.kind, toward)  # its user side towards the character
-            prop = Prop(
-                surface.id, surface.kind, surface.prop_class, surface.name, (x, 0.0, z), heading
-            )
-            self.world.props[surface.id] = prop
-            self.world.new_props.append(surface.id)
-        return staged
-
-    def _report_put_on(
-        self, e: Event, agent: str, surface: PropRef, held: str, staged: PutOn
-    ) -> None:
-        walk = f"walks {staged.walk_passes} pass(es), " if staged.walk_passes else ""
-        y = staged.release_m[1]
-        self.notes.append(
-            f"{agent} {walk}puts {held} on {surface.id} ({staged.animation}: the hand lets go"
-            f" {y:.2f} m high)"
-        )
-        if not staged.over_top:
-            self.interp.problems.append(
-                f"'{e.clause.text}': {agent} cannot reach over {surface.id} from where"
-                f" {agent} stands; {held} may land beside it"
-            )
+        return put_on_items(self, e, agent, item)
 
     def _stride(self) -> float:
         return float(np.linalg.norm(self.library[WALK].advance_m))
