@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QBrush, QPainter, QPainterPath
+from PySide6.QtGui import QBrush, QFontMetricsF, QPainter, QPainterPath
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
 from studio.timeline.painting import Pixels, TimelineColours, cosmetic_pen
@@ -69,11 +69,33 @@ class LinksItem(pg.GraphicsObject):  # type: ignore[misc]
         p.save()
         p.resetTransform()
         p.setPen(cosmetic_pen(self.colours.link, 1.2, Qt.PenStyle.DotLine))
-        for a, b, label in self.links:
+        ends = []
+        for a, b, _label in self.links:
             pa, pb = QPointF(px.x(a.x()), px.y(a.y())), QPointF(px.x(b.x()), px.y(b.y()))
             path = QPainterPath(pa)
             mid = (pa.x() + pb.x()) / 2
             path.cubicTo(QPointF(mid, pa.y()), QPointF(mid, pb.y()), pb)
             p.drawPath(path)
-            p.drawText((pa + pb) / 2, label)
+            ends.append((pa, pb))
+        metrics = QFontMetricsF(p.font())
+        for at, label in label_places(ends, [lab for _a, _b, lab in self.links], metrics):
+            p.drawText(at, label)
         p.restore()
+
+
+def label_places(
+    ends: list[tuple[QPointF, QPointF]], labels: list[str], metrics: QFontMetricsF
+) -> list[tuple[QPointF, str]]:
+    """Where each link's relation name is written (midway along it), leaving out a name that
+    would overlap one already written: a run of `meets` between a walk's passes reads as one
+    "meets", not "meetsmeetsmeets"."""
+    placed: list[QRectF] = []
+    out: list[tuple[QPointF, str]] = []
+    for (pa, pb), label in zip(ends, labels, strict=True):
+        at = (pa + pb) / 2
+        box = metrics.boundingRect(label).translated(at).adjusted(-2, -1, 2, 1)
+        if any(box.intersects(other) for other in placed):
+            continue
+        placed.append(box)
+        out.append((at, label))
+    return out

@@ -261,3 +261,17 @@ def test_dragging_over_a_refusing_lane_says_so_before_the_drop(qtbot: QtBot) -> 
     assert not drag_over(view, piece, body, 1.0).isAccepted()
     assert "music lane" in messages[-1]
     assert len(window.project.track("mary/whole_body").clips) == 0  # nothing was dropped
+
+
+def test_relation_names_that_would_overlap_are_written_once(qtbot: QtBot) -> None:
+    """A run of `meets` between a walk's passes: one name where they crowd, each where it fits."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QFont, QFontMetricsF
+
+    from studio.timeline.overlays import label_places
+
+    metrics = QFontMetricsF(QFont())
+    crowded = [(QPointF(100 + 8 * k, 50), QPointF(104 + 8 * k, 50)) for k in range(5)]
+    apart = [(QPointF(100 + 200 * k, 90), QPointF(104 + 200 * k, 90)) for k in range(3)]
+    written = label_places(crowded + apart, ["meets"] * 8, metrics)
+    assert [at.y() for at, _ in written] == [50, 90, 90, 90]
