@@ -177,14 +177,7 @@ def _speech_report(project: Project, r: _Resolver, s: Schedule) -> None:
         span = s.clip_ranges.get(clip_id)
         if span is None:
             continue
-        s.words[clip_id] = [
-            WordTime(text, span.start_s + a, span.start_s + b)
-            for text, (a, b) in zip(times.words, times.word_offsets, strict=True)
-        ]
-        s.marks[clip_id] = {
-            m.name: span.start_s + times.marker_time(m.name, m.word, m.event)
-            for m in times.layout.markers
-        }
+        s.place_speech(clip_id, span.start_s, times)
         if times.estimated and times.layout.words:
             s.warnings.append(speech_warning(clip_id))
 

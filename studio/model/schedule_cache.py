@@ -28,7 +28,6 @@ from studio.model.schedule_types import (
     Schedule,
     SpeechTimes,
     TimingProblem,
-    WordTime,
     clip_pass_s,
     relation_warning,
     speech_warning,
@@ -364,14 +363,7 @@ class _Update:
             if times is None:
                 continue
             span = s.clip_ranges[cid]
-            s.words[cid] = [
-                WordTime(text, span.start_s + a, span.start_s + b)
-                for text, (a, b) in zip(times.words, times.word_offsets, strict=True)
-            ]
-            s.marks[cid] = {
-                m.name: span.start_s + times.marker_time(m.name, m.word, m.event)
-                for m in times.layout.markers
-            }
+            s.place_speech(cid, span.start_s, times)
             index.speech_warnings.pop(cid, None)
             index.guessed.discard(cid)
             if times.estimated:

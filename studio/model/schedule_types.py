@@ -117,6 +117,17 @@ class Schedule:
     problems: list[TimingProblem] = field(default_factory=list)
     warnings: list[TimingProblem] = field(default_factory=list)
 
+    def place_speech(self, clip_id: str, start_s: float, times: SpeechTimes) -> None:
+        """A speech clip's words and markers, at its start: what `words` and `marks` hold."""
+        self.words[clip_id] = [
+            WordTime(text, start_s + a, start_s + b)
+            for text, (a, b) in zip(times.words, times.word_offsets, strict=True)
+        ]
+        self.marks[clip_id] = {
+            m.name: start_s + times.marker_time(m.name, m.word, m.event)
+            for m in times.layout.markers
+        }
+
     @property
     def duration_s(self) -> float:
         ends = [r.end_s for r in self.clip_ranges.values()] + list(self.key_times.values())

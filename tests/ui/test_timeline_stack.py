@@ -40,7 +40,8 @@ def test_overlapping_spans_take_rows_and_others_share_one() -> None:
     assert plain.levels == 1 and plain.level_arr.tolist() == [0, 0]
 
 
-def test_the_three_lights_are_three_rows_you_can_pick(qtbot: QtBot) -> None:
+def directed_view(qtbot: QtBot) -> tuple[Session, TimelineView]:
+    """hello_world.eml directed (its key, fill and back lights overlap), on a shown view."""
     result = eml.read(HELLO)
     session = Session(result.project, None, result.library)
     assert session.push(direct(session.project, session.schedule))
@@ -48,6 +49,11 @@ def test_the_three_lights_are_three_rows_you_can_pick(qtbot: QtBot) -> None:
     qtbot.addWidget(view)
     view.resize(900, 600)
     view.show()
+    return session, view
+
+
+def test_the_three_lights_are_three_rows_you_can_pick(qtbot: QtBot) -> None:
+    session, view = directed_view(qtbot)
     # A row of the lane's height for each (test_timeline_lanes_inside checks they read).
     rows = [i for i, lane in enumerate(view.lanes) if lane.track_id == "light"]
     roles = {
@@ -68,13 +74,7 @@ def test_the_three_lights_are_three_rows_you_can_pick(qtbot: QtBot) -> None:
 
 
 def test_a_dragged_light_is_ghosted_on_its_own_row(qtbot: QtBot) -> None:
-    result = eml.read(HELLO)
-    session = Session(result.project, None, result.library)
-    assert session.push(direct(session.project, session.schedule))
-    view = TimelineView(session)
-    qtbot.addWidget(view)
-    view.resize(900, 600)
-    view.show()
+    session, view = directed_view(qtbot)
     rows = [i for i, lane in enumerate(view.lanes) if lane.track_id == "light"]
     for row in rows:
         clip_id = view.items[row].content.spans[0].clip_id
